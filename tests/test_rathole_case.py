@@ -132,8 +132,8 @@ def test_errors():
         psarc.solve("rathole3d", **{**BASE, "outlet_half_width_m": 1.5})
     with pytest.raises(ValueError, match="state must be one of active; got 'passive'"):
         psarc.solve("rathole3d", **{**BASE, "state": "passive"})
-    with pytest.raises(ValueError, match="not available for rathole3d"):
-        psarc.solve("rathole3d", method="accurate", **BASE)
+    with pytest.raises(ValueError, match="method must be one of"):
+        psarc.solve("rathole3d", method="spectral", **BASE)
 
 
 def test_plot(res):

@@ -58,6 +58,7 @@ from psarc.similarity import apex_exponent, apex_f0  # noqa: E402
 
 #: Spectral reference: requested modes (the solver also runs m + m//2 and returns that one).
 REF_MODES = 40
+ANNULAR = ("insert3d", "rathole3d")   # solved by the method of characteristics
 REF_TOL = 1e-10
 #: Targets of issue 8 (benchmarks, not timed tests).
 TARGET_ERR, TARGET_ACCURATE_S, TARGET_EXPLICIT_S, TARGET_LEGACY_S = 1e-8, 0.050, 0.050, 2.0
@@ -225,7 +226,7 @@ def bench_case(case: str, cells, modes, repeats: int) -> dict:
         w, a = wall_axis(res)
         m_eff = res.meta["n_modes"]
         rows.append(dict(solver="accurate", knob=f"n_modes={m} ({m_eff})" if m_eff != m else f"n_modes={m}",
-                         h=m_eff, n_arcs=len(res.wall) - 1, time_s=t,
+                         m=m, h=m_eff, n_arcs=len(res.wall) - 1, time_s=t,
                          err_wall=rel_err(w, w_ref), err_axis=rel_err(a, a_ref),
                          estimate=res.meta.get("error_estimate")))
     # (a) legacy port at the default grid
@@ -245,8 +246,15 @@ def bench_case(case: str, cells, modes, repeats: int) -> dict:
     order_a = fit_order([r["h"] for r in expl[-3:]], [r["err_axis"] for r in expl[-3:]])
     rate = fit_rate([r["h"] for r in acc], [r["err_wall"] for r in acc])
     hit = [r for r in acc if r["err_wall"] <= TARGET_ERR]
+    wall_only = None
+    if hit and case in ANNULAR:   # the wall and inner-end stresses alone, without the field
+        from psarc.characteristics import solve_characteristics
+        sc = psarc.build_scene(case, **base)
+        inner = sc.T / sc.k_ratio if case == "rathole3d" else None
+        _, t = timed(lambda: solve_characteristics(sc, hit[0]["m"], inner_sigma=inner, field=False), repeats)
+        wall_only = (hit[0]["knob"], t)
     return dict(case=case, rows=rows, order_wall=order_w, order_axis=order_a, spectral_rate=rate,
-                ref_estimate=ref_est, first_to_target=hit[0] if hit else None,
+                ref_estimate=ref_est, first_to_target=hit[0] if hit else None, wall_only=wall_only,
                 explicit_default=next(r for r in expl if r["knob"] == "n_cells=40"),
                 legacy_note=legacy_note)
 
@@ -383,7 +391,7 @@ def extreme_inputs() -> list[tuple[str, str, dict]]:
                       ("apex_cutoff = 1e-12", dict(apex_cutoff=1e-12)),
                       ("uniform steps, apex_cutoff 1e-3", dict(spacing="uniform")),
                       ("uniform steps, outlet 0.3 m", dict(spacing="uniform", outlet_half_width_m=0.3))]
-        if case in ("insert3d", "rathole3d"):   # slow spectral solver: the essential items
+        if case in ANNULAR:   # slower accurate solver: the essential items
             keep = ("phi_w = 0", "phi_w = phi = 30", "phi = 0", "surcharge", "cohesion 1e7",
                     "n_cells = 1", "n_cells = 5000", "insert base", "alpha = 58", "outlet 1e-9")
             items = [it for it in items if it[0].startswith(keep)]
@@ -571,11 +579,17 @@ def write_report(path: Path, png: Path, bench, limits, sweeps, apex, extremes, a
     slow_spectral = [r["case"] for r in bench if math.isfinite(r["ref_estimate"]) and r["ref_estimate"] > 1e-8]
     if slow_spectral:
         estimates = ", ".join(f"{r['ref_estimate']:.1e}" for r in bench if r["case"] in slow_spectral)
-        add(f"The spectral solver of {', '.join(slow_spectral)} (annular arcs, "
-            "`psarc.accurate_annular`) converges slowly (its own 24/36-mode estimate is "
-            f"{estimates}) "
-            "and takes seconds: its errors in section 2 are against that reference, so below its "
-            "estimate they are not meaningful.\n")
+        add(f"The reference of {', '.join(slow_spectral)} has an estimate of {estimates}: "
+            "its errors in section 2 below that estimate are not meaningful.\n")
+    for r in bench:
+        if r.get("wall_only"):
+            knob, t = r["wall_only"]
+            add(f"- {r['case']} (method of characteristics, `psarc.characteristics`): at {knob} "
+                f"the wall and inner-end stresses alone take {1e3 * t:.0f} ms "
+                f"({'met' if t < TARGET_ACCURATE_S else 'MISSED'}); the rest of `psarc.solve`'s "
+                "time is the field, traced on a tensor grid of Chebyshev points per region and "
+                "interpolated to the cells (for the hoop stress and the field table).")
+    add("")
     add("The explicit march's time is set by the number of steps, and the hoppers need many: "
         "the wall cells carry a large side-flux coefficient (Courant number per unit `dr/r` of ~270 at `n_cells=40`, growing "
         "linearly with `n_cells`), so the stable geometric grid needs ~2100 steps to "

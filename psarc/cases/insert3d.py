@@ -178,19 +178,28 @@ def solve(scene: Scene, method: str = "explicit", n_modes=None) -> Result:
     return res
 
 
-def solve_accurate(scene: Scene, n_modes=None) -> Result:
-    """Spectral method-of-lines solution (:mod:`psarc.accurate_annular`) on the scene's arcs;
-    insert stresses at the insert itself (``eta = 0``), loads by the trapezoidal rule."""
-    from ..accurate_annular import solve_accurate_annular
-    from ..insert_loads import insert_summary, insert_table
-    sol = solve_accurate_annular(scene, n_modes=n_modes)
+def accurate_result(scene: Scene, n_modes=None, inner_sigma_eff=None):
+    """Result of the method-of-characteristics solver (:mod:`psarc.characteristics`) on the
+    scene's arcs (shared with rathole3d); returns ``(result, sigma_eff, inner_eff)``. The
+    vertical force column is the midpoint rule on the field: for reference only."""
+    from ..characteristics import solve_characteristics
+    sol = solve_characteristics(scene, n_nodes=n_modes, inner_sigma=inner_sigma_eff)
     A = scene.family.projected_area(scene.r, scene.eta_faces)
-    force = np.sum(A * sol["sigma"], axis=1)  # midpoint rule: for reference only
-    meta = {"method": "accurate", "n_modes": sol["n_modes"], "error_estimate": sol["error_estimate"],
+    force = np.sum(A * sol["sigma"], axis=1)
+    meta = {"method": "accurate", "solver": "characteristics", "n_modes": sol["n_modes"],
+            "error_estimate": sol["error_estimate"], "field_error_estimate": sol["field_error_estimate"],
             "pieces": [(p.name, p.t_lo, p.t_hi) for p in scene.family.pieces]}
     res = Result(case=scene.case, wall=annular_wall_table(scene, sol["wall"], sol["axis"], force),
                  field=annular_field_table(scene, sol["sigma"]), scene=scene, meta=meta)
-    res.tables["insert"] = insert_table(scene, sol["sigma"], None, inner_eff=sol["axis"])
+    return res, sol["sigma"], sol["axis"]
+
+
+def solve_accurate(scene: Scene, n_modes=None) -> Result:
+    """Method-of-characteristics solution on the scene's arcs (docs/theory-insert.md I-11);
+    insert stresses at the insert itself (``eta = 0``), loads by the trapezoidal rule."""
+    from ..insert_loads import insert_summary, insert_table
+    res, sigma, inner = accurate_result(scene, n_modes)
+    res.tables["insert"] = insert_table(scene, sigma, None, inner_eff=inner)
     res.meta.update(insert_summary(scene, res.tables["insert"], None))
     return res
 

@@ -20,7 +20,7 @@ from ..geometry import turning_angle
 from ..params import ANNULAR_GRID_PARAMS, MATERIAL_PARAMS, Param
 from ..result import Result
 from ..scene import Scene
-from .insert3d import annular_result
+from .insert3d import accurate_result, annular_result
 
 NAME = "rathole3d"
 TITLE = "3D (axisymmetric) cone hopper with a conical rat hole"
@@ -95,13 +95,20 @@ def free_surface_stress(scene: Scene) -> float:
 
 
 def solve(scene: Scene, method: str = "explicit", n_modes=None) -> Result:
-    """Solve the rat-hole scene; adds ``tables["rathole"]`` (:func:`psarc.insert_loads.rathole_table`)."""
+    """Solve the rat-hole scene; adds ``tables["rathole"]`` (:func:`psarc.insert_loads.rathole_table`).
+
+    ``method="accurate"``: the method of characteristics (:mod:`psarc.characteristics`), which
+    carries the jump between the top-arc stress and the free-surface stress along the corner
+    characteristic exactly (the explicit march smears it over a few cells)."""
     from ..insert_loads import rathole_table, unconfined_yield_strength
-    if method != "explicit":
-        raise ValueError(f"method={method!r} is not available for {NAME}; use method='explicit'")
+    if method not in ("explicit", "accurate"):
+        raise ValueError(f"method must be 'explicit' or 'accurate' for {NAME}; got {method!r}")
     sb = free_surface_stress(scene)
-    res = annular_result(scene, "free_surface", inner_sigma_eff=sb)
-    sigma = res.tables.pop("_sigma_eff")
+    if method == "accurate":
+        res, sigma, _ = accurate_result(scene, n_modes, inner_sigma_eff=sb)
+    else:
+        res = annular_result(scene, "free_surface", inner_sigma_eff=sb)
+        sigma = res.tables.pop("_sigma_eff")
     tab = rathole_table(scene, sigma, sb)
     res.tables["rathole"] = tab
     p = scene.inputs

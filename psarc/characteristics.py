@@ -1,0 +1,492 @@
+"""High-accuracy solver of the annular families (insert, rat hole) by the method of characteristics.
+
+The conservation law of an annular family (docs/theory-insert.md eq. I-4)::
+
+    (a sigma)_t + (b sigma)_eta = -q,    a = z R Dtheta cos(theta),   b = B / sigma',
+    q = rho g z R Dtheta h
+
+is linear and hyperbolic with one family of characteristics. Along ``d eta / dt = b / a`` it
+is the ordinary differential equation (docs/theory-insert.md I-12)::
+
+    d sigma / dt = -P sigma - Q,      P = (a_t + b_eta) / a,     Q = q / a
+
+so the stress at a point ``(t_i, eta_i)`` follows from tracing its characteristic back (up) to
+where it starts: the top arc (``sigma = sigma_top``) or, for a rat hole, the traction-free
+surface ``eta = 0`` (``sigma = T / k``, an inflow face). With ``G = exp(int P)`` and
+``I = int Q G`` integrated along the way, ``sigma(t_i) = G sigma_start + I``.
+
+Why characteristics and not collocation across the arcs: the insert's apex zone (a pencil of
+arcs through one wall point) has characteristics that converge and diverge inside the arc,
+and a rat hole's corner between the top arc and the free surface sends a jump of the stress
+(``sigma_top`` against ``T/k``) along one characteristic. Both defeat polynomial
+interpolation across the arc; a traced characteristic needs neither (docs/numerics.md).
+
+Ingredients:
+
+* the arc parameters ``(z_c, x_c, R, theta_a)`` and their t-derivatives, interpolated per
+  inner-boundary piece on Chebyshev points (they are analytic on a piece, affine on a line);
+* ``b_eta`` by complex-step differentiation (exact to round-off);
+* scipy's DOP853 (explicit Runge-Kutta of order 8, adaptive) on all characteristics of a
+  piece at once, in a normalised variable ``tau in [0, 1]``; a piece end restarts it because
+  the t-derivatives of the family jump there;
+* wall and inner-end stresses at Chebyshev points in ``t`` on each piece (and on each side of
+  the rat hole's corner characteristic), interpolated to the requested arcs.
+
+The field at the cell centres is traced point by point.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from .accurate import barycentric
+from .annular import LINE, solve_arcs, unit_normal
+
+DEFAULT_NODES = 32   # Chebyshev points per smooth interval (checked against 48: docs/numerics.md)
+RTOL = 1e-10         # DOP853 relative tolerance along the characteristics (error ~1e-10, measured)
+AXIS_ETA = 1e-7      # inner end of an axis piece (z = 0 is singular; sigma is even in z: O(eta^2))
+_STEP = 1e-30        # complex step for b_eta
+
+
+def lobatto(n: int, lo: float, hi: float):
+    """Chebyshev points of the second kind on ``[lo, hi]`` (ascending, ends included) and their
+    barycentric weights."""
+    j = np.arange(n)
+    x = 0.5 * (lo + hi) - 0.5 * (hi - lo) * np.cos(np.pi * j / (n - 1))
+    w = (-1.0) ** j
+    w[0] *= 0.5
+    w[-1] *= 0.5
+    return x, w
+
+
+def _is_axis(piece) -> bool:
+    return (piece.kind == LINE and piece.origin[0] == 0.0 and piece.direction == (0.0, 1.0)
+            and piece.theta_c == 0.0)
+
+
+class ArcTable:
+    """Arc parameters ``p = (z_c, x_c, R, theta_a)`` and ``dp = dp/dt`` of an annular family
+    on each piece: exact and affine in ``t`` on a line piece (theta_a fixed, docs/theory-insert.md
+    I-1), a Chebyshev interpolant on ``n`` points on a pencil (analytic there: 21 points give
+    round-off, measured)."""
+
+    def __init__(self, family, n: int = 21):
+        self.family = family
+        self.tables = []
+        e_w = np.array([math.sin(family.alpha), math.cos(family.alpha)])
+        n_w = unit_normal(family.theta_w, family.s)
+        for piece in family.pieces:
+            t, w = lobatto(n if piece.kind != LINE else 2, piece.t_lo, piece.t_hi)
+            u, du = solve_arcs(t, piece, family.alpha, family.theta_w, s=family.s)
+            wl = np.asarray(piece.wall_label(t), dtype=float) * np.ones(t.size)
+            R, dR = u[:, 1], du[:, 1]
+            c = wl[:, None] * e_w - R[:, None] * n_w
+            dc = (e_w if piece.kind == LINE else 0.0 * e_w) - dR[:, None] * n_w
+            vals = np.column_stack([c, R, u[:, 2], dc, dR, du[:, 2]])
+            if _is_axis(piece):   # crown exactly on the axis: z_c = 0 (round-off would be 1e-17)
+                vals[:, 0] = 0.0
+                vals[:, 4] = 0.0
+            if piece.kind == LINE:   # p(t) = p(t_lo) + (t - t_lo) dp, dp constant
+                self.tables.append((LINE, t[0], vals[0, :4].copy(), vals[0, 4:].copy()))
+            else:
+                self.tables.append((piece.kind, t, w, vals.T.copy()))
+
+    def __call__(self, j: int, t):
+        """``p, dp`` (each shape ``(4, n)``) of piece ``j`` at the labels ``t``."""
+        tab = self.tables[j]
+        t = np.asarray(t, dtype=float)
+        if tab[0] == LINE:
+            _, t0, p0, dp = tab
+            return p0[:, None] + dp[:, None] * (t - t0), np.repeat(dp[:, None], t.size, axis=1)
+        _, nodes, w, vals = tab
+        out = barycentric(vals, nodes, w, np.clip(t, nodes[0], nodes[-1]))
+        return out[:4], out[4:]
+
+
+def rates(p, dp, eta, s: int, theta_w: float, k_ratio: float, gamma: float):
+    r"""Characteristic speed ``b/a`` [1/m], decay rate ``P`` [1/m] and source ``Q`` [Pa/m].
+
+    .. math:: \frac{d\eta}{dt} = \frac{b}{a},\qquad \frac{d\sigma}{dt} = -P\sigma - Q,\qquad
+        P = \frac{a_t + b_\eta}{a},\quad Q = \frac{q}{a}
+
+    with ``a, b, q`` of the conservation law (eq. I-4): ``a = z R Dtheta cos(theta)``,
+    ``b = z b_hat``, ``b_hat = -(s h sin(theta) k + m cos(theta))``, ``q = gamma z R Dtheta h``.
+    ``b_eta`` is the complex-step derivative. ``p, dp``: arc parameters of shape ``(4, n)``.
+    """
+    zc, xc, R, tha = p
+    zc_t, xc_t, R_t, tha_t = dp
+    turn = theta_w - tha
+    e = np.asarray(eta, dtype=float) + 1j * _STEP
+    th = tha + e * turn
+    st, ct = np.sin(th), np.cos(th)
+    th_t = tha_t * (1.0 - e)
+    z = zc + R * st
+    z_t = zc_t + R_t * st + R * ct * th_t
+    x_t = xc_t + s * (R_t * ct - R * st * th_t)
+    h = ct * x_t + s * st * z_t
+    m = ct * z_t - s * st * x_t
+    b = -z * (s * h * st * k_ratio + m * ct)
+    b_eta = b.imag / _STEP
+    z, st, ct, th_t, z_t, h, b = (v.real for v in (z, st, ct, th_t, z_t, h, b))
+    a = z * R * turn * ct
+    a_t = z_t * R * turn * ct + z * R_t * turn * ct - z * R * tha_t * ct - z * R * turn * st * th_t
+    q = gamma * z * R * turn * h
+    return b / a, (a_t + b_eta) / a, q / a
+
+
+class Tracer:
+    """Traces characteristics of one annular scene back to where their stress is known."""
+
+    def __init__(self, scene, rtol: float | None = None):
+        self.scene = scene
+        self.fam = scene.family
+        self.table = ArcTable(self.fam)
+        self.rtol = RTOL if rtol is None else float(rtol)
+        self.args = (self.fam.s, self.fam.theta_w, scene.k_ratio, scene.gamma)
+        self.stress_scale = abs(scene.sigma_top_eff) + scene.gamma * self.fam.pieces[0].t_hi + abs(scene.T)
+        self.n_evals = 0
+
+    def _rates(self, j, t, eta):
+        p, dp = self.table(j, t)
+        self.n_evals += 1
+        return rates(p, dp, np.clip(eta, 1e-12, 1.0), *self.args)
+
+    def _integrate(self, fun, y0, n):
+        atol = np.concatenate([np.full(n, self.rtol), np.full(n, self.rtol), np.full(n, self.rtol * self.stress_scale)])
+        sol = solve_ivp(fun, (0.0, 1.0), y0, method="DOP853", rtol=self.rtol, atol=atol)
+        if not sol.success:
+            raise ValueError(f"the characteristic solver failed: {sol.message}")
+        return sol.y[:, -1]
+
+    def up_in_t(self, j, t0, t1, eta0, G0, I0):
+        """Trace characteristics on piece ``j`` from labels ``t0`` up to ``t1`` (arrays), with
+        ``t`` as the variable: returns ``eta, G, I`` at ``t1``."""
+        n = t0.size
+        dt = t1 - t0
+
+        def fun(tau, y):
+            eta, G = y[:n], y[n:2 * n]
+            vel, P, Q = self._rates(j, t0 + tau * dt, eta)
+            return np.concatenate([dt * vel, dt * P * G, dt * Q * G])
+
+        y = self._integrate(fun, np.concatenate([eta0, G0, I0]), n)
+        return y[:n], y[n:2 * n], y[2 * n:]
+
+    def to_inner_in_eta(self, j, t0, eta0):
+        """Trace characteristics on piece ``j`` from ``(t0, eta0)`` back to the inner end
+        ``eta = 0``, with ``eta`` as the variable (needs ``b < 0``, as on a rat hole): returns
+        ``t, G, I`` there."""
+        n = t0.size
+
+        def fun(tau, y):
+            t, G = y[:n], y[n:2 * n]
+            eta = eta0 * (1.0 - tau)
+            vel, P, Q = self._rates(j, t, eta)
+            dt_dtau = -eta0 / vel
+            return np.concatenate([dt_dtau, dt_dtau * P * G, dt_dtau * Q * G])
+
+        y = self._integrate(fun, np.concatenate([t0, np.ones(n), np.zeros(n)]), n)
+        return y[:n], y[n:2 * n], y[2 * n:]
+
+    def piece_index(self, t):
+        """Piece of every label (the lower piece at a shared end, as :meth:`AnnularFamily.piece_of`)."""
+        t = np.asarray(t, dtype=float)
+        idx = np.full(t.shape, -1)
+        for j, p in enumerate(self.fam.pieces):
+            tol = 1e-12 * max(1.0, abs(p.t_hi))
+            idx[(t >= p.t_lo - tol) & (t <= p.t_hi + tol)] = j
+        return idx
+
+    def to_top(self, t, eta):
+        """``G, I`` of the characteristics through ``(t, eta)`` traced up to the top arc."""
+        t = np.asarray(t, dtype=float).copy()
+        eta = np.asarray(eta, dtype=float).copy()
+        G, I = np.ones(t.size), np.zeros(t.size)
+        piece = self.piece_index(t)
+        for j in range(len(self.fam.pieces) - 1, -1, -1):
+            sel = np.nonzero(piece == j)[0]
+            if sel.size == 0:
+                continue
+            t_hi = self.fam.pieces[j].t_hi
+            eta[sel], G[sel], I[sel] = self.up_in_t(j, t[sel], np.full(sel.size, t_hi), eta[sel], G[sel], I[sel])
+            t[sel] = t_hi
+            piece[sel] = j - 1
+        return eta, G, I
+
+    def stress(self, t, eta, inner_sigma=None, from_top=None):
+        """Effective radial stress at the points ``(t, eta)`` (1-D arrays).
+
+        ``inner_sigma``: the stress on an inflow inner end; a point is then traced to the top
+        arc if it lies above the corner characteristic (``t >= t_c(eta)``), else to the inner
+        end, unless ``from_top`` (boolean array) says which.
+        """
+        t = np.asarray(t, dtype=float)
+        eta = np.asarray(eta, dtype=float)
+        out = np.empty(t.size)
+        top = np.ones(t.size, dtype=bool)
+        if inner_sigma is not None:
+            top = (t >= Corner(self).t_of_eta(eta) if from_top is None
+                   else np.asarray(from_top, dtype=bool))
+            below = np.nonzero(~top & (eta > 0.0))[0]
+            if below.size:
+                _, G, I = self.to_inner_in_eta(0, t[below], eta[below])
+                out[below] = G * inner_sigma + I
+            out[~top & (eta <= 0.0)] = inner_sigma
+        sel = np.nonzero(top)[0]
+        if sel.size:
+            _, G, I = self.to_top(t[sel], eta[sel])
+            out[sel] = G * self.scene.sigma_top_eff + I
+        return out
+
+
+def gauss(m: int):
+    """First-kind Chebyshev points on ``(0, 1)`` (ascending, ends excluded) and their
+    barycentric weights."""
+    k = np.arange(m)
+    x = 0.5 * (1.0 - np.cos((2 * k + 1) * np.pi / (2 * m)))
+    w = (-1.0) ** k * np.sin((2 * k + 1) * np.pi / (2 * m))
+    return x, w
+
+
+class Corner:
+    """The characteristic from the top corner of a rat hole (top arc meets the free surface):
+    ``t_c(eta)`` from DOP853's dense output, and its inverse ``eta_c(t)`` by Newton-Raphson."""
+
+    def __init__(self, tracer):
+        self.tracer = tracer
+        t_top = tracer.fam.pieces[0].t_hi
+
+        def fun(e, y):
+            vel, _, _ = tracer._rates(0, y, np.array([e]))
+            return 1.0 / vel
+
+        sol = solve_ivp(fun, (0.0, 1.0), np.array([t_top]), method="DOP853", rtol=tracer.rtol,
+                        atol=tracer.rtol * t_top, dense_output=True)
+        if not sol.success:
+            raise ValueError(f"the characteristic solver failed on the corner characteristic: {sol.message}")
+        self.t_of_eta = lambda eta: sol.sol(np.asarray(eta, dtype=float))[0]
+        self._e = np.linspace(0.0, 1.0, 257)
+        self._t = self.t_of_eta(self._e)
+
+    def eta_of_t(self, t):
+        """``eta_c(t)`` (1 below the wall arrival ``t_c(1)``)."""
+        t = np.asarray(t, dtype=float)
+        e = np.interp(t, self._t[::-1], self._e[::-1])
+        inside = t > self._t[-1]
+        for _ in range(4):   # Newton: d t_c / d eta = a / b
+            vel, _, _ = self.tracer._rates(0, t, np.clip(e, 1e-12, 1.0))
+            e = np.where(inside, np.clip(e - (self.t_of_eta(e) - t) * vel, 0.0, 1.0), 1.0)
+        return e
+
+
+class Region:
+    """Labels ``[lo, hi]`` of piece ``j`` and arc positions ``eta_lo(t) <= eta <= eta_hi(t)`` on
+    which the stress is smooth, all traced to one source (``from_top``: the top arc, else the
+    inflow inner end)."""
+
+    def __init__(self, j, lo, hi, from_top, eta_lo=None, eta_hi=None, t_sing=None):
+        self.j, self.lo, self.hi, self.from_top = j, lo, hi, from_top
+        self.t_sing = t_sing
+        self.eta_lo = eta_lo or (lambda t: np.zeros_like(t))
+        self.eta_hi = eta_hi or (lambda t: np.ones_like(t))
+        self.wall = eta_hi is None
+        self.inner = eta_lo is None
+
+    def var(self, t):
+        """Interpolation variable: ``t``, or ``ln(t - t_sing)`` towards a singular label (the
+        outlet edge of a rat hole, about which its arcs are similar: power laws there)."""
+        t = np.asarray(t, dtype=float)
+        return t if self.t_sing is None else np.log(np.maximum(t - self.t_sing, 1e-300))
+
+    def nodes(self, n):
+        """``n`` Chebyshev points (second kind) of the interval in :meth:`var`: labels, their
+        variable values and barycentric weights."""
+        x, w = lobatto(n, float(self.var(self.lo)), float(self.var(self.hi)))
+        t = x if self.t_sing is None else self.t_sing + np.exp(x)
+        t[0], t[-1] = self.lo, self.hi
+        return t, x, w
+
+    def contains(self, t, eta):
+        tol = 1e-12 * max(1.0, abs(self.hi))
+        t = np.asarray(t, dtype=float)
+        inside = (t >= self.lo - tol) & (t <= self.hi + tol)
+        tt = np.clip(t, self.lo, self.hi)
+        return inside & (eta >= self.eta_lo(tt) - 1e-12) & (eta <= self.eta_hi(tt) + 1e-12)
+
+
+def regions(tracer, inner_sigma):
+    """The smooth regions of a scene: one per piece; a rat hole's piece split by its corner
+    characteristic (below its wall arrival: all from the free surface; above it: from the
+    free surface left of the characteristic, from the top arc right of it)."""
+    fam = tracer.fam
+    if inner_sigma is None:
+        return [Region(j, p.t_lo, p.t_hi, True) for j, p in enumerate(fam.pieces)]
+    if len(fam.pieces) != 1:
+        raise ValueError("a prescribed inner stress needs a one-piece family (the rat hole)")
+    p = fam.pieces[0]
+    corner = Corner(tracer)
+    tracer.corner = corner
+    t_c1 = float(corner.t_of_eta(1.0))
+    out = []
+    t_o = float(np.hypot(*p.origin))   # wall label of the outlet edge O (on the wall), t = r
+    if t_c1 > p.t_lo:
+        out.append(Region(0, p.t_lo, t_c1, False, t_sing=t_o))
+    lo = max(t_c1, p.t_lo)
+    out.append(Region(0, lo, p.t_hi, False, eta_hi=corner.eta_of_t, t_sing=t_o))
+    out.append(Region(0, lo, p.t_hi, True, eta_lo=corner.eta_of_t, t_sing=t_o))
+    return out
+
+
+class Nodes:
+    """Points to trace, collected from several node sets, traced in one batch."""
+
+    def __init__(self):
+        self.t, self.eta, self.top, self.sizes = [], [], [], []
+
+    def add(self, t, eta, from_top):
+        t = np.asarray(t, dtype=float).ravel()
+        self.t.append(t)
+        self.eta.append(np.broadcast_to(np.asarray(eta, dtype=float), t.shape).ravel())
+        self.top.append(np.full(t.size, bool(from_top)))
+        self.sizes.append(t.size)
+        return len(self.sizes) - 1
+
+    def trace(self, tracer, inner_sigma):
+        vals = tracer.stress(np.concatenate(self.t), np.concatenate(self.eta), inner_sigma,
+                             from_top=np.concatenate(self.top))
+        self.values = np.split(vals, np.cumsum(self.sizes)[:-1])
+
+
+def _inner_eta(tracer, j):
+    return AXIS_ETA if _is_axis(tracer.fam.pieces[j]) else 0.0
+
+
+def solve_characteristics(scene, n_nodes: int | None = None, inner_sigma=None, eta_out=None,
+                          field: bool = True, n_field=None):
+    """Stresses of an annular scene by the method of characteristics, at two resolutions.
+
+    Parameters
+    ----------
+    scene : psarc.scene.Scene
+        An ``insert3d`` or ``rathole3d`` scene.
+    n_nodes : int, optional
+        Chebyshev points in ``t`` per smooth region for the wall and inner-end stresses
+        (default 32); the wall is also traced with ``n + max(4, n // 2)`` points and the finer
+        solution returned, their difference being the error estimate.
+    inner_sigma : float, optional
+        Prescribed effective radial stress on an inflow inner end (rat hole, ``T/k``). [Pa]
+    eta_out : array, optional
+        Arc positions of the field (default: the cell centres).
+    field : bool
+        Also the field at ``(scene.r, eta_out)``: traced at ``n_field`` x ``n_field`` Chebyshev
+        points (default ``n_nodes``) of every region, interpolated.
+
+    Returns
+    -------
+    dict with ``wall``, ``axis`` (inner end), ``sigma`` (field, or None), ``n_modes`` (points of
+    the returned solution), ``error_estimate`` (largest wall difference between the two
+    resolutions relative to the largest wall stress), ``field_error_estimate`` (the field at
+    ``n_field`` against its value traced directly, at the wall-table nodes) and ``n_evals``.
+    """
+    n1 = DEFAULT_NODES if n_nodes is None else int(n_nodes)
+    if n1 < 4:
+        raise ValueError(f"n_modes must be at least 4, got {n1}")
+    n2 = n1 + max(4, n1 // 2)
+    nf = n1 if n_field is None else int(n_field)
+    tracer = Tracer(scene)
+    regs = regions(tracer, inner_sigma)
+    nodes = Nodes()
+    plan = []
+    for reg in regs:
+        entry = {"reg": reg}
+        if reg.wall:
+            for key, n in (("wall1", n1), ("wall2", n2)):
+                t, x, w = reg.nodes(n)
+                entry[key] = (x, w, nodes.add(t, 1.0, reg.from_top))
+        if reg.inner and inner_sigma is None:
+            t, x, w = reg.nodes(n2)
+            entry["inner"] = (x, w, nodes.add(t, _inner_eta(tracer, reg.j), True))
+        if field:
+            t, x, w = reg.nodes(nf)
+            xi, wi = gauss(nf)
+            lo_e, hi_e = reg.eta_lo(t), reg.eta_hi(t)
+            E = lo_e[:, None] + xi[None, :] * (hi_e - lo_e)[:, None]
+            entry["field"] = (x, w, xi, wi, nodes.add(np.repeat(t, nf), E.ravel(), reg.from_top))
+        plan.append(entry)
+    nodes.trace(tracer, inner_sigma)
+
+    def end_values(key, labels):
+        out = np.full(labels.size, np.nan)
+        done = np.zeros(labels.size, dtype=bool)
+        for entry in plan:
+            if key not in entry:
+                continue
+            reg = entry["reg"]
+            x, w, idx = entry[key]
+            tol = 1e-12 * max(1.0, abs(reg.hi))
+            sel = (labels >= reg.lo - tol) & (labels <= reg.hi + tol) & ~done
+            if np.any(sel):
+                out[sel] = barycentric(nodes.values[idx], x, w, reg.var(labels[sel]))
+                done |= sel
+        return out
+
+    labels = np.asarray(scene.r, dtype=float)
+    wall = end_values("wall2", labels)
+    coarse = end_values("wall1", labels)
+    if inner_sigma is None:
+        axis = end_values("inner", labels)
+    else:
+        axis = np.full(labels.size, float(inner_sigma))
+    scale = max(float(np.max(np.abs(wall))), 1e-300)
+    err = float(np.max(np.abs(wall - coarse)) / scale)
+    sigma, field_err = None, None
+    if field:
+        eta_out = scene.eta_centres if eta_out is None else np.asarray(eta_out, dtype=float)
+        T, E = np.meshgrid(labels, eta_out, indexing="ij")
+        tt, ee = T.ravel(), E.ravel()
+        chunk = 100_000   # bounded memory: the interpolation matrices are (points x nodes)
+        sigma = np.concatenate([field_values(plan, nodes, tt[i:i + chunk], ee[i:i + chunk])
+                                for i in range(0, tt.size, chunk)]).reshape(T.shape)
+        # check: the field interpolant at the wall-node points against the traced wall
+        probe = [(field_values([e], nodes, _labels(e["reg"], e["wall2"][0]), np.ones(e["wall2"][0].size)),
+                  nodes.values[e["wall2"][2]]) for e in plan if "wall2" in e]
+        field_err = max(float(np.max(np.abs(f - v))) for f, v in probe) / scale
+    return {"wall": wall, "axis": axis, "sigma": sigma, "n_modes": n2, "error_estimate": err,
+            "field_error_estimate": field_err, "n_evals": tracer.n_evals}
+
+
+def _labels(reg, x):
+    return x if reg.t_sing is None else reg.t_sing + np.exp(x)
+
+
+def field_values(plan, nodes, t, eta):
+    """The field interpolant (Chebyshev in ``t``, then in the region's scaled ``eta``) at the
+    points ``(t, eta)``."""
+    t = np.asarray(t, dtype=float)
+    eta = np.asarray(eta, dtype=float)
+    out = np.full(t.size, np.nan)
+    done = np.zeros(t.size, dtype=bool)
+    for entry in plan:
+        reg = entry["reg"]
+        x, w, xi, wi, idx = entry["field"]
+        sel = np.nonzero(reg.contains(t, eta) & ~done)[0]
+        if sel.size == 0:
+            continue
+        V = nodes.values[idx].reshape(x.size, xi.size)
+        Vt = barycentric(V.T, x, w, reg.var(t[sel]))    # (n_xi, n_sel)
+        tt = np.clip(t[sel], reg.lo, reg.hi)
+        lo_e, hi_e = reg.eta_lo(tt), reg.eta_hi(tt)
+        width = np.maximum(hi_e - lo_e, 1e-300)
+        s = (eta[sel] - lo_e) / width
+        diff = s[:, None] - xi[None, :]
+        exact = np.abs(diff) < 1e-15
+        diff[exact] = 1.0
+        c = wi[None, :] / diff
+        val = np.sum(c * Vt.T, axis=1) / np.sum(c, axis=1)
+        hit = exact.any(axis=1)
+        val[hit] = Vt.T[hit][exact[hit]]
+        out[sel] = val
+        done[sel] = True
+    return out

@@ -1,0 +1,135 @@
+"""Method-of-characteristics solver of the annular families (psarc.characteristics,
+docs/theory-insert.md I-11): its coefficients, its convergence, and its agreement with the
+plain cone's spectral solver and with the explicit march."""
+import numpy as np
+import pytest
+
+import psarc
+from psarc import characteristics as C
+
+INSERT = dict(phi_deg=40.0, phi_w_deg=20.0, phi_wi_deg=15.0, alpha_deg=20.0, height_m=3.0)
+RATHOLE = dict(phi_deg=40.0, phi_w_deg=20.0, alpha_deg=20.0, height_m=3.0, cohesion_Pa=2000.0,
+               outlet_half_width_m=0.2, rathole_half_angle_deg=5.0)
+
+
+def _law(fam, t, eta, k, gamma):
+    """``a, b, q`` of the conservation law from the family's own geometry (not from
+    psarc.characteristics): a = z z_eta, b = flux coefficient, q = gamma z (x_t z_eta - z_t x_eta)."""
+    z, _ = fam.points(t, eta)
+    z_e, x_e = fam.eta_derivatives(t, eta)
+    z_t, x_t = fam.r_derivatives(t, eta)
+    return z * z_e, fam.flux_coefficient(t, eta, k), gamma * z * (x_t * z_e - z_t * x_e)
+
+
+@pytest.mark.parametrize("case,params", [("insert3d", INSERT), ("rathole3d", RATHOLE)])
+def test_rates_match_the_conservation_law(case, params):
+    # speed b/a, P = (a_t + b_eta)/a and Q = q/a against central differences (h = 1e-6:
+    # truncation ~1e-11, round-off ~1e-10 relative)
+    sc = psarc.build_scene(case, **params)
+    fam, tr = sc.family, C.Tracer(sc)
+    eta = np.linspace(0.05, 0.95, 7)
+    h = 1e-6
+    for j, p in enumerate(fam.pieces):
+        t = 0.3 * p.t_lo + 0.7 * p.t_hi
+        a, b, q = _law(fam, t, eta, sc.k_ratio, sc.gamma)
+        a_t = (_law(fam, t + h, eta, sc.k_ratio, sc.gamma)[0] - _law(fam, t - h, eta, sc.k_ratio, sc.gamma)[0]) / (2 * h)
+        b_e = (fam.flux_coefficient(t, eta + h, sc.k_ratio) - fam.flux_coefficient(t, eta - h, sc.k_ratio)) / (2 * h)
+        vel, P, Q = tr._rates(j, np.full(eta.size, t), eta)
+        np.testing.assert_allclose(vel, b / a, rtol=1e-12, atol=1e-12 * np.abs(b / a).max())
+        np.testing.assert_allclose(P, (a_t + b_e) / a, rtol=0, atol=1e-7 * np.abs(P).max())
+        np.testing.assert_allclose(Q, q / a, rtol=1e-12, atol=1e-12 * np.abs(Q).max())
+
+
+def test_arc_table_reproduces_the_family():
+    # exact (affine) on the line pieces; 21 Chebyshev points on the apex-zone pencil: round-off
+    sc = psarc.build_scene("insert3d", **INSERT)
+    fam, tab = sc.family, C.ArcTable(sc.family)
+    for j, p in enumerate(fam.pieces):
+        t = np.linspace(p.t_lo, p.t_hi, 9)[1:-1]
+        P, D = tab(j, t)
+        ref_p, ref_d = fam.arcs(t)
+        np.testing.assert_allclose(P.T, ref_p, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(D.T, ref_d, rtol=0, atol=1e-11)
+
+
+def test_axis_piece_equals_the_plain_cone_spectral_solution():
+    # Above the insert apex the arcs are the plain cone's: on the same wall labels, the traced
+    # characteristics must give the cone3d spectral solver's wall stress (error 1e-14) to the
+    # characteristic solver's own error (measured 1e-10; asserted 1e-8, the issue 8 target).
+    import dataclasses
+    from psarc.accurate import solve_accurate
+    acc = psarc.solve("insert3d", method="accurate", **INSERT)
+    rows = acc.wall.t_m.to_numpy() >= acc.scene.family.pieces[0].t_lo
+    cone = psarc.build_scene("cone3d", **{k: v for k, v in INSERT.items() if k != "phi_wi_deg"})
+    cone = dataclasses.replace(cone, r=acc.wall.r_m.to_numpy()[rows])
+    ref = solve_accurate(cone)["wall"]
+    got = acc.wall.sigma_R_Pa.to_numpy()[rows] + acc.scene.T
+    assert rows.sum() > 20
+    assert np.max(np.abs(got - ref)) / np.max(ref) < 1e-8
+
+
+@pytest.mark.parametrize("case,params", [("insert3d", INSERT), ("rathole3d", RATHOLE)])
+def test_spectral_convergence_and_estimate(case, params):
+    # Chebyshev points in t per piece: the two-resolution estimate falls geometrically (by at
+    # least 3 per 4 points; measured 5.5 and 14 insert, 110 and 130 rat hole) and bounds the
+    # error of the returned solution against a finer one (n = 48, i.e. 72 points).
+    sc = psarc.build_scene(case, **params)
+    inner = sc.T / sc.k_ratio if case == "rathole3d" else None
+    ref = C.solve_characteristics(sc, 48, inner_sigma=inner, field=False)
+    est, err = [], []
+    for n in (8, 12, 16):
+        s = C.solve_characteristics(sc, n, inner_sigma=inner, field=False)
+        est.append(s["error_estimate"])
+        err.append(np.max(np.abs(s["wall"] - ref["wall"])) / np.max(ref["wall"]))
+    assert est[0] > 3 * est[1] > 9 * est[2]
+    assert all(e <= s for e, s in zip(err, est))
+    assert ref["error_estimate"] < 1e-8
+
+
+@pytest.mark.parametrize("case,params", [("insert3d", INSERT), ("rathole3d", RATHOLE)])
+def test_explicit_march_converges_to_it_at_first_order(case, params):
+    # Agreement between implementations: the explicit march (first order) approaches the
+    # characteristics. Insert: the mean wall error halves with the cells (ratio 0.5, order 1).
+    # Rat hole: its wall stress jumps where the corner characteristic arrives, and an upwind
+    # scheme smears a jump over ~sqrt(cells) in L1 (order 1/2 there, ratio 0.71): measured
+    # ratios 0.59 and 0.60, so asserted between 0.4 and 0.71.
+    errs = []
+    for n in (20, 40, 80):
+        e = psarc.solve(case, n_cells=n, **params)
+        inner = e.scene.T / e.scene.k_ratio if case == "rathole3d" else None
+        s = C.solve_characteristics(e.scene, inner_sigma=inner, field=False)
+        w = e.wall.sigma_R_Pa.to_numpy() + e.scene.T
+        errs.append(np.mean(np.abs(w - s["wall"])) / np.max(s["wall"]))
+    ratios = np.array(errs[1:]) / np.array(errs[:-1])
+    hi = 0.6 if case == "insert3d" else 0.71
+    assert np.all((ratios > 0.4) & (ratios < hi)), ratios
+
+
+def test_rathole_free_surface_and_corner_jump():
+    # The inner end carries T/k exactly; the field next to the surface, below the corner
+    # characteristic, tends to it; the wall stress jumps where the corner characteristic
+    # arrives (sigma_top differs from T/k), and its two sides bracket the jump.
+    res = psarc.solve("rathole3d", method="accurate", **RATHOLE)
+    sc = res.scene
+    sb = sc.T / sc.k_ratio
+    np.testing.assert_allclose(res.wall.sigma_R_axis_Pa + sc.T, sb, rtol=1e-15)
+    tr = C.Tracer(sc)
+    corner = C.Corner(tr)
+    t_c1 = float(corner.t_of_eta(1.0))
+    p = sc.family.pieces[0]
+    assert p.t_lo < t_c1 < p.t_hi
+    t_mid = 0.5 * (p.t_lo + t_c1)
+    near = tr.stress(np.array([t_mid]), np.array([1e-6]), sb)[0]
+    assert abs(near - sb) < 1e-3 * sb
+    eps = 1e-9 * t_c1
+    above = tr.stress(np.array([t_c1 + eps]), np.array([1.0]), sb, from_top=[True])[0]
+    below = tr.stress(np.array([t_c1 - eps]), np.array([1.0]), sb, from_top=[False])[0]
+    assert abs(above - below) > 1e-3 * max(above, below)
+    assert np.all(np.isfinite(res.field.sigma_R_Pa)) and res.meta["field_error_estimate"] < 1e-5
+
+
+def test_errors():
+    with pytest.raises(ValueError, match="n_modes must be at least 4"):
+        psarc.solve("insert3d", method="accurate", n_modes=2, **INSERT)
+    with pytest.raises(ValueError, match="method must be one of"):
+        psarc.solve("insert3d", method="spectral", **INSERT)
