@@ -25,7 +25,7 @@ Ingredients:
 
 * the arc parameters ``(z_c, x_c, R, theta_a)`` and their t-derivatives, interpolated per
   inner-boundary piece on Chebyshev points (they are analytic on a piece, affine on a line);
-* ``b_eta`` by complex-step differentiation (exact to round-off);
+* ``b_eta`` differentiated analytically;
 * scipy's DOP853 (explicit Runge-Kutta of order 8, adaptive) on all characteristics of a
   piece at once, in a normalised variable ``tau in [0, 1]``; a piece end restarts it because
   the t-derivatives of the family jump there;
@@ -45,9 +45,9 @@ from .accurate import barycentric
 from .annular import LINE, solve_arcs, unit_normal
 
 DEFAULT_NODES = 32   # Chebyshev points per smooth interval (checked against 48: docs/numerics.md)
-RTOL = 1e-10         # DOP853 relative tolerance along the characteristics (error ~1e-10, measured)
+FIELD_NODES = 24     # field: at most 24 x 24 points per region (its own estimate in the result)
+RTOL = 1e-9          # DOP853 relative tolerance along the characteristics (wall error 1e-10, measured)
 AXIS_ETA = 1e-7      # inner end of an axis piece (z = 0 is singular; sigma is even in z: O(eta^2))
-_STEP = 1e-30        # complex step for b_eta
 
 
 def lobatto(n: int, lo: float, hi: float):
@@ -88,7 +88,8 @@ class ArcTable:
             if _is_axis(piece):   # crown exactly on the axis: z_c = 0 (round-off would be 1e-17)
                 vals[:, 0] = 0.0
                 vals[:, 4] = 0.0
-            if piece.kind == LINE:   # p(t) = p(t_lo) + (t - t_lo) dp, dp constant
+            if piece.kind == LINE:   # p(t) = p(t_lo) + (t - t_lo) dp, dp constant, theta_a fixed
+                vals[:, 7] = 0.0
                 self.tables.append((LINE, t[0], vals[0, :4].copy(), vals[0, 4:].copy()))
             else:
                 self.tables.append((piece.kind, t, w, vals.T.copy()))
@@ -105,35 +106,110 @@ class ArcTable:
         return out[:4], out[4:]
 
 
-def rates(p, dp, eta, s: int, theta_w: float, k_ratio: float, gamma: float):
+def rates(p, dp, eta, s: int, theta_w: float, k_ratio: float, gamma: float, line: bool = False):
     r"""Characteristic speed ``b/a`` [1/m], decay rate ``P`` [1/m] and source ``Q`` [Pa/m].
 
     .. math:: \frac{d\eta}{dt} = \frac{b}{a},\qquad \frac{d\sigma}{dt} = -P\sigma - Q,\qquad
         P = \frac{a_t + b_\eta}{a},\quad Q = \frac{q}{a}
 
     with ``a, b, q`` of the conservation law (eq. I-4): ``a = z R Dtheta cos(theta)``,
-    ``b = z b_hat``, ``b_hat = -(s h sin(theta) k + m cos(theta))``, ``q = gamma z R Dtheta h``.
-    ``b_eta`` is the complex-step derivative. ``p, dp``: arc parameters of shape ``(4, n)``.
+    ``b = z b_hat``, ``b_hat = -(s h sin(theta) k + m cos(theta))``, ``q = gamma z R Dtheta h``,
+    ``h = cos(theta) x_t + s sin(theta) z_t``, ``m = cos(theta) z_t - s sin(theta) x_t``;
+    ``b_eta`` differentiated analytically (``theta_eta = Dtheta``, ``(theta_t)_eta = -theta_a'``;
+    checked against differences of the family's own flux coefficient in the tests).
+    ``p, dp``: arc parameters of shape ``(4, n)``; ``line``: a line piece, ``theta_a' = 0``
+    (the same formulas with the vanishing terms left out, for speed).
     """
+    if line:
+        return _rates_line(p, dp, eta, s, theta_w, k_ratio, gamma)
     zc, xc, R, tha = p
     zc_t, xc_t, R_t, tha_t = dp
     turn = theta_w - tha
-    e = np.asarray(eta, dtype=float) + 1j * _STEP
-    th = tha + e * turn
+    eta = np.asarray(eta, dtype=float)
+    th = tha + eta * turn
     st, ct = np.sin(th), np.cos(th)
-    th_t = tha_t * (1.0 - e)
+    th_t = tha_t * (1.0 - eta)
     z = zc + R * st
-    z_t = zc_t + R_t * st + R * ct * th_t
-    x_t = xc_t + s * (R_t * ct - R * st * th_t)
+    z_e = R * ct * turn
+    Rst, Rct = R * st, R * ct
+    z_t = zc_t + R_t * st + Rct * th_t
+    x_t = xc_t + s * (R_t * ct - Rst * th_t)
+    z_te = R_t * ct * turn - Rst * turn * th_t - Rct * tha_t
+    x_te = s * (-R_t * st * turn - Rct * turn * th_t + Rst * tha_t)
     h = ct * x_t + s * st * z_t
     m = ct * z_t - s * st * x_t
-    b = -z * (s * h * st * k_ratio + m * ct)
-    b_eta = b.imag / _STEP
-    z, st, ct, th_t, z_t, h, b = (v.real for v in (z, st, ct, th_t, z_t, h, b))
-    a = z * R * turn * ct
-    a_t = z_t * R * turn * ct + z * R_t * turn * ct - z * R * tha_t * ct - z * R * turn * st * th_t
-    q = gamma * z * R * turn * h
-    return b / a, (a_t + b_eta) / a, q / a
+    h_e = turn * (s * ct * z_t - st * x_t) + ct * x_te + s * st * z_te
+    m_e = -turn * (st * z_t + s * ct * x_t) + ct * z_te - s * st * x_te
+    skst = s * k_ratio * st
+    b_hat = -(skst * h + m * ct)
+    b_hat_e = -(skst * h_e + s * k_ratio * ct * turn * h + m_e * ct - m * st * turn)
+    a_over_z = Rct * turn                       # a = z R Dtheta cos(theta)
+    a = z * a_over_z
+    a_t = a_over_z * z_t + z * turn * (R_t * ct - Rst * th_t) - z * Rct * tha_t
+    vel = b_hat / a_over_z                      # b / a, z cancelled
+    P = (a_t + z_e * b_hat + z * b_hat_e) / a
+    Q = gamma * h / ct                          # q / a = gamma h / cos(theta)
+    return vel, P, Q
+
+
+def _rates_line(p, dp, eta, s, theta_w, k_ratio, gamma):
+    """:func:`rates` with ``theta_a' = 0`` (so ``theta_t = 0``)."""
+    zc, _, R, tha = p
+    zc_t, xc_t, R_t, _ = dp
+    turn = theta_w - tha
+    th = tha + np.asarray(eta, dtype=float) * turn
+    st, ct = np.sin(th), np.cos(th)
+    z = zc + R * st
+    z_t = zc_t + R_t * st
+    x_t = xc_t + s * R_t * ct
+    Rtt = R_t * turn
+    h = ct * x_t + s * st * z_t
+    m = ct * z_t - s * st * x_t
+    # z_te = R_t ct turn, x_te = -s R_t st turn
+    h_e = turn * (s * ct * z_t - st * x_t)
+    m_e = -turn * (st * z_t + s * ct * x_t) + Rtt * (ct * ct + st * st)
+    sk = s * k_ratio
+    b_hat = -(sk * st * h + m * ct)
+    b_hat_e = -(sk * (st * h_e + ct * turn * h) + m_e * ct - m * st * turn)
+    a_over_z = R * ct * turn
+    a = z * a_over_z
+    a_t = a_over_z * z_t + z * Rtt * ct
+    return b_hat / a_over_z, (a_t + R * ct * turn * b_hat + z * b_hat_e) / a, gamma * h / ct
+
+
+class ConeTop:
+    """Above an insert's apex (the ``axis`` piece) the arcs are the plain cone's (centred, similar
+    about the hopper apex): its spectral solver (:mod:`psarc.accurate`, error ~1e-14) gives the
+    stress there, and on the piece's lowest arc, where the characteristics traced up from
+    below stop (docs/theory-insert.md I-11)."""
+
+    def __init__(self, scene, m: int = 24):
+        import dataclasses
+
+        from .accurate import interpolate_even, solve_nodes
+        from .geometry import HOPPER, centred_family
+        fam = scene.family
+        self.piece = axis = fam.pieces[0]
+        cone = centred_family(HOPPER, alpha_rad=fam.alpha, beta_rad=scene.beta, state=scene.state,
+                              axisymmetric=True)
+        if abs(cone.theta_w - fam.theta_w) > 1e-12:
+            raise ValueError("the axis piece of the insert family is not the plain cone's arcs")
+        t = np.asarray(scene.r, dtype=float)
+        self.rows = t >= axis.t_lo - 1e-12 * max(1.0, abs(axis.t_lo))
+        labels = np.concatenate([t[self.rows], [axis.t_lo]]) - axis.shift
+        sc = dataclasses.replace(scene, case="cone3d", family=cone, r=labels)
+        self.m1, self.m2 = m, m + max(4, m // 2)
+        self.coarse, self.fine = solve_nodes(sc, self.m1), solve_nodes(sc, self.m2)
+        self._interp = interpolate_even
+
+    def at_rows(self, eta, fine=True):
+        """Stress at ``eta`` (array) on the scene's arcs of the axis piece: shape ``(rows, eta)``."""
+        nodes, m = (self.fine, self.m2) if fine else (self.coarse, self.m1)
+        return self._interp(nodes[:-1], m, np.asarray(eta, dtype=float))
+
+    def bottom(self, eta):
+        """Stress on the lowest arc of the axis piece at ``eta`` (array). [Pa]"""
+        return self._interp(self.fine[-1], self.m2, np.asarray(eta, dtype=float))
 
 
 class Tracer:
@@ -145,13 +221,15 @@ class Tracer:
         self.table = ArcTable(self.fam)
         self.rtol = RTOL if rtol is None else float(rtol)
         self.args = (self.fam.s, self.fam.theta_w, scene.k_ratio, scene.gamma)
+        self.cone = None     # a ConeTop: the stress on the axis piece's lowest arc
+        self.t_sing = None   # label about which the arcs are similar (a rat hole's outlet edge)
         self.stress_scale = abs(scene.sigma_top_eff) + scene.gamma * self.fam.pieces[0].t_hi + abs(scene.T)
         self.n_evals = 0
 
     def _rates(self, j, t, eta):
         p, dp = self.table(j, t)
         self.n_evals += 1
-        return rates(p, dp, np.clip(eta, 1e-12, 1.0), *self.args)
+        return rates(p, dp, np.clip(eta, 1e-12, 1.0), *self.args, line=self.fam.pieces[j].kind == LINE)
 
     def _integrate(self, fun, y0, n):
         atol = np.concatenate([np.full(n, self.rtol), np.full(n, self.rtol), np.full(n, self.rtol * self.stress_scale)])
@@ -162,33 +240,47 @@ class Tracer:
 
     def up_in_t(self, j, t0, t1, eta0, G0, I0):
         """Trace characteristics on piece ``j`` from labels ``t0`` up to ``t1`` (arrays), with
-        ``t`` as the variable: returns ``eta, G, I`` at ``t1``."""
+        ``t`` as the variable (``ln(t - t_sing)`` towards a singular label, where the arcs are
+        similar and the paths follow power laws): returns ``eta, G, I`` at ``t1``."""
         n = t0.size
-        dt = t1 - t0
+        if self.t_sing is None:
+            dt = t1 - t0
+
+            def label(tau):
+                return t0 + tau * dt, dt
+        else:
+            u0, du = np.log(t0 - self.t_sing), np.log(t1 - self.t_sing) - np.log(t0 - self.t_sing)
+
+            def label(tau):
+                d = np.exp(u0 + tau * du)
+                return self.t_sing + d, d * du
 
         def fun(tau, y):
             eta, G = y[:n], y[n:2 * n]
-            vel, P, Q = self._rates(j, t0 + tau * dt, eta)
-            return np.concatenate([dt * vel, dt * P * G, dt * Q * G])
+            t, dt_dtau = label(tau)
+            vel, P, Q = self._rates(j, t, eta)
+            return np.concatenate([dt_dtau * vel, dt_dtau * P * G, dt_dtau * Q * G])
 
         y = self._integrate(fun, np.concatenate([eta0, G0, I0]), n)
         return y[:n], y[n:2 * n], y[2 * n:]
 
     def to_inner_in_eta(self, j, t0, eta0):
         """Trace characteristics on piece ``j`` from ``(t0, eta0)`` back to the inner end
-        ``eta = 0``, with ``eta`` as the variable (needs ``b < 0``, as on a rat hole): returns
-        ``t, G, I`` there."""
+        ``eta = 0``, with ``eta`` as the variable (needs ``b < 0``, as on a rat hole), and
+        ``u = ln(t - t_sing)`` as the unknown for the label: returns ``t, G, I`` there."""
         n = t0.size
+        ts = self.t_sing if self.t_sing is not None else float(np.min(t0)) - 1.0
 
         def fun(tau, y):
-            t, G = y[:n], y[n:2 * n]
+            u, G = y[:n], y[n:2 * n]
+            d = np.exp(u)
             eta = eta0 * (1.0 - tau)
-            vel, P, Q = self._rates(j, t, eta)
+            vel, P, Q = self._rates(j, ts + d, eta)
             dt_dtau = -eta0 / vel
-            return np.concatenate([dt_dtau, dt_dtau * P * G, dt_dtau * Q * G])
+            return np.concatenate([dt_dtau / d, dt_dtau * P * G, dt_dtau * Q * G])
 
-        y = self._integrate(fun, np.concatenate([t0, np.ones(n), np.zeros(n)]), n)
-        return y[:n], y[n:2 * n], y[2 * n:]
+        y = self._integrate(fun, np.concatenate([np.log(t0 - ts), np.ones(n), np.zeros(n)]), n)
+        return ts + np.exp(y[:n]), y[n:2 * n], y[2 * n:]
 
     def piece_index(self, t):
         """Piece of every label (the lower piece at a shared end, as :meth:`AnnularFamily.piece_of`)."""
@@ -200,12 +292,16 @@ class Tracer:
         return idx
 
     def to_top(self, t, eta):
-        """``G, I`` of the characteristics through ``(t, eta)`` traced up to the top arc."""
+        """``eta, G, I`` of the characteristics through ``(t, eta)`` traced up to the top arc
+        (with a :class:`ConeTop`: to the axis piece's lowest arc)."""
         t = np.asarray(t, dtype=float).copy()
         eta = np.asarray(eta, dtype=float).copy()
         G, I = np.ones(t.size), np.zeros(t.size)
         piece = self.piece_index(t)
-        for j in range(len(self.fam.pieces) - 1, -1, -1):
+        last = 0 if self.cone is None else 1
+        if self.cone is not None and np.any(piece < 1):
+            raise ValueError("points on the axis piece are given by the plain cone's solution")
+        for j in range(len(self.fam.pieces) - 1, last - 1, -1):
             sel = np.nonzero(piece == j)[0]
             if sel.size == 0:
                 continue
@@ -236,8 +332,9 @@ class Tracer:
             out[~top & (eta <= 0.0)] = inner_sigma
         sel = np.nonzero(top)[0]
         if sel.size:
-            _, G, I = self.to_top(t[sel], eta[sel])
-            out[sel] = G * self.scene.sigma_top_eff + I
+            eta_top, G, I = self.to_top(t[sel], eta[sel])
+            start = self.scene.sigma_top_eff if self.cone is None else self.cone.bottom(eta_top)
+            out[sel] = G * start + I
         return out
 
 
@@ -326,11 +423,11 @@ def regions(tracer, inner_sigma):
     if len(fam.pieces) != 1:
         raise ValueError("a prescribed inner stress needs a one-piece family (the rat hole)")
     p = fam.pieces[0]
+    t_o = float(np.hypot(*p.origin))   # wall label of the outlet edge O (on the wall), t = r
+    tracer.t_sing = t_o
     corner = Corner(tracer)
-    tracer.corner = corner
     t_c1 = float(corner.t_of_eta(1.0))
     out = []
-    t_o = float(np.hypot(*p.origin))   # wall label of the outlet edge O (on the wall), t = r
     if t_c1 > p.t_lo:
         out.append(Region(0, p.t_lo, t_c1, False, t_sing=t_o))
     lo = max(t_c1, p.t_lo)
@@ -381,7 +478,7 @@ def solve_characteristics(scene, n_nodes: int | None = None, inner_sigma=None, e
         Arc positions of the field (default: the cell centres).
     field : bool
         Also the field at ``(scene.r, eta_out)``: traced at ``n_field`` x ``n_field`` Chebyshev
-        points (default ``n_nodes``) of every region, interpolated.
+        points (default ``min(n_nodes, 24)``) of every region, interpolated.
 
     Returns
     -------
@@ -394,9 +491,12 @@ def solve_characteristics(scene, n_nodes: int | None = None, inner_sigma=None, e
     if n1 < 4:
         raise ValueError(f"n_modes must be at least 4, got {n1}")
     n2 = n1 + max(4, n1 // 2)
-    nf = n1 if n_field is None else int(n_field)
+    nf = min(n1, FIELD_NODES) if n_field is None else int(n_field)
     tracer = Tracer(scene)
     regs = regions(tracer, inner_sigma)
+    if inner_sigma is None and _is_axis(scene.family.pieces[0]) and len(scene.family.pieces) > 1:
+        tracer.cone = ConeTop(scene)
+        regs = [r for r in regs if r.j > 0]
     nodes = Nodes()
     plan = []
     for reg in regs:
@@ -439,6 +539,11 @@ def solve_characteristics(scene, n_nodes: int | None = None, inner_sigma=None, e
         axis = end_values("inner", labels)
     else:
         axis = np.full(labels.size, float(inner_sigma))
+    cone = tracer.cone
+    if cone is not None:
+        ends = cone.at_rows(np.array([1.0, 0.0]))
+        wall[cone.rows], axis[cone.rows] = ends[:, 0], ends[:, 1]
+        coarse[cone.rows] = cone.at_rows(np.array([1.0]), fine=False)[:, 0]
     scale = max(float(np.max(np.abs(wall))), 1e-300)
     err = float(np.max(np.abs(wall - coarse)) / scale)
     sigma, field_err = None, None
@@ -449,6 +554,8 @@ def solve_characteristics(scene, n_nodes: int | None = None, inner_sigma=None, e
         chunk = 100_000   # bounded memory: the interpolation matrices are (points x nodes)
         sigma = np.concatenate([field_values(plan, nodes, tt[i:i + chunk], ee[i:i + chunk])
                                 for i in range(0, tt.size, chunk)]).reshape(T.shape)
+        if cone is not None:
+            sigma[cone.rows] = cone.at_rows(eta_out)
         # check: the field interpolant at the wall-node points against the traced wall
         probe = [(field_values([e], nodes, _labels(e["reg"], e["wall2"][0]), np.ones(e["wall2"][0].size)),
                   nodes.values[e["wall2"][2]]) for e in plan if "wall2" in e]
@@ -470,6 +577,8 @@ def field_values(plan, nodes, t, eta):
     done = np.zeros(t.size, dtype=bool)
     for entry in plan:
         reg = entry["reg"]
+        if "field" not in entry:
+            continue
         x, w, xi, wi, idx = entry["field"]
         sel = np.nonzero(reg.contains(t, eta) & ~done)[0]
         if sel.size == 0:
