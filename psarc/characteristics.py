@@ -44,8 +44,10 @@ from scipy.integrate import solve_ivp
 from .accurate import barycentric
 from .annular import LINE, solve_arcs, unit_normal
 
-DEFAULT_NODES = 32   # Chebyshev points per smooth interval (checked against 48: docs/numerics.md)
-FIELD_NODES = 24     # field: at most 24 x 24 points per region (its own estimate in the result)
+DEFAULT_NODES = 40   # Chebyshev points per smooth interval (checked against 60: docs/numerics.md)
+SPLIT_TOL = 1e-8     # a region whose n-point wall interpolant misses its finer one by more is halved
+MAX_SPLITS = 6       # at most 6 halvings (1/64 of a region)
+FIELD_NODES = 32     # field: at most 32 x 32 points per region (its own estimate in the result)
 RTOL = 1e-9          # DOP853 relative tolerance along the characteristics (wall error 1e-10, measured)
 AXIS_ETA = 1e-7      # inner end of an axis piece (z = 0 is singular; sigma is even in z: O(eta^2))
 
@@ -198,9 +200,14 @@ class ConeTop:
         self.rows = t >= axis.t_lo - 1e-12 * max(1.0, abs(axis.t_lo))
         labels = np.concatenate([t[self.rows], [axis.t_lo]]) - axis.shift
         sc = dataclasses.replace(scene, case="cone3d", family=cone, r=labels)
-        self.m1, self.m2 = m, m + max(4, m // 2)
-        self.coarse, self.fine = solve_nodes(sc, self.m1), solve_nodes(sc, self.m2)
         self._interp = interpolate_even
+        while True:   # more modes until the two resolutions agree (steep cones need them)
+            self.m1, self.m2 = m, m + max(4, m // 2)
+            self.coarse, self.fine = solve_nodes(sc, self.m1), solve_nodes(sc, self.m2)
+            w1, w2 = self.at_rows(np.array([1.0]), fine=False), self.at_rows(np.array([1.0]))
+            if np.max(np.abs(w1 - w2)) <= 1e-11 * np.max(np.abs(w2)) or m >= 96:
+                break
+            m = self.m2
 
     def at_rows(self, eta, fine=True):
         """Stress at ``eta`` (array) on the scene's arcs of the axis piece: shape ``(rows, eta)``."""
@@ -222,7 +229,7 @@ class Tracer:
         self.rtol = RTOL if rtol is None else float(rtol)
         self.args = (self.fam.s, self.fam.theta_w, scene.k_ratio, scene.gamma)
         self.cone = None     # a ConeTop: the stress on the axis piece's lowest arc
-        self.t_sing = None   # label about which the arcs are similar (a rat hole's outlet edge)
+        self.t_sing = {}     # piece -> label about which its arcs are similar (power laws there)
         self.stress_scale = abs(scene.sigma_top_eff) + scene.gamma * self.fam.pieces[0].t_hi + abs(scene.T)
         self.n_evals = 0
 
@@ -243,17 +250,18 @@ class Tracer:
         ``t`` as the variable (``ln(t - t_sing)`` towards a singular label, where the arcs are
         similar and the paths follow power laws): returns ``eta, G, I`` at ``t1``."""
         n = t0.size
-        if self.t_sing is None:
+        ts = self.t_sing.get(j)
+        if ts is None:
             dt = t1 - t0
 
             def label(tau):
                 return t0 + tau * dt, dt
         else:
-            u0, du = np.log(t0 - self.t_sing), np.log(t1 - self.t_sing) - np.log(t0 - self.t_sing)
+            u0, du = np.log(t0 - ts), np.log(t1 - ts) - np.log(t0 - ts)
 
             def label(tau):
                 d = np.exp(u0 + tau * du)
-                return self.t_sing + d, d * du
+                return ts + d, d * du
 
         def fun(tau, y):
             eta, G = y[:n], y[n:2 * n]
@@ -269,7 +277,8 @@ class Tracer:
         ``eta = 0``, with ``eta`` as the variable (needs ``b < 0``, as on a rat hole), and
         ``u = ln(t - t_sing)`` as the unknown for the label: returns ``t, G, I`` there."""
         n = t0.size
-        ts = self.t_sing if self.t_sing is not None else float(np.min(t0)) - 1.0
+        ts = self.t_sing.get(j)
+        ts = float(np.min(t0)) - 1.0 if ts is None else ts
 
         def fun(tau, y):
             u, G = y[:n], y[n:2 * n]
@@ -386,6 +395,7 @@ class Region:
     def __init__(self, j, lo, hi, from_top, eta_lo=None, eta_hi=None, t_sing=None):
         self.j, self.lo, self.hi, self.from_top = j, lo, hi, from_top
         self.t_sing = t_sing
+        self._args = (eta_lo, eta_hi, t_sing)
         self.eta_lo = eta_lo or (lambda t: np.zeros_like(t))
         self.eta_hi = eta_hi or (lambda t: np.ones_like(t))
         self.wall = eta_hi is None
@@ -405,6 +415,13 @@ class Region:
         t[0], t[-1] = self.lo, self.hi
         return t, x, w
 
+    def split(self):
+        """The two halves (in :meth:`var`)."""
+        mid = 0.5 * (float(self.var(self.lo)) + float(self.var(self.hi)))
+        mid = mid if self.t_sing is None else self.t_sing + math.exp(mid)
+        return [Region(self.j, self.lo, mid, self.from_top, *self._args),
+                Region(self.j, mid, self.hi, self.from_top, *self._args)]
+
     def contains(self, t, eta):
         tol = 1e-12 * max(1.0, abs(self.hi))
         t = np.asarray(t, dtype=float)
@@ -413,18 +430,42 @@ class Region:
         return inside & (eta >= self.eta_lo(tt) - 1e-12) & (eta <= self.eta_hi(tt) + 1e-12)
 
 
+def similarity_label(fam, piece, near: float = 0.1):
+    """March label of the wall point where a line piece (not the axis) meets the wall line, if
+    it lies below the piece within ``near`` of the piece's length: the piece's arcs (fixed
+    contact angles on two lines) are similar about that point, so the stresses follow power
+    laws of the distance to it (an insert whose base nearly touches the wall), resolved in
+    ``ln(t - t_X)``. None otherwise (far away, the plain label resolves the piece better)."""
+    if piece.kind != LINE or _is_axis(piece):
+        return None
+    e_w = np.array([math.sin(fam.alpha), math.cos(fam.alpha)])
+    M = np.column_stack([e_w, -np.asarray(piece.direction, dtype=float)])
+    if abs(np.linalg.det(M)) < 1e-12:
+        return None
+    r, _ = np.linalg.solve(M, np.asarray(piece.origin, dtype=float))
+    t_x = float(r) + piece.shift
+    gap = piece.t_lo - t_x
+    return t_x if 0.0 < gap < near * (piece.t_hi - piece.t_lo) else None
+
+
 def regions(tracer, inner_sigma):
     """The smooth regions of a scene: one per piece; a rat hole's piece split by its corner
     characteristic (below its wall arrival: all from the free surface; above it: from the
     free surface left of the characteristic, from the top arc right of it)."""
     fam = tracer.fam
     if inner_sigma is None:
-        return [Region(j, p.t_lo, p.t_hi, True) for j, p in enumerate(fam.pieces)]
+        out = []
+        for j, p in enumerate(fam.pieces):
+            ts = similarity_label(fam, p)
+            if ts is not None:
+                tracer.t_sing[j] = ts
+            out.append(Region(j, p.t_lo, p.t_hi, True, t_sing=ts))
+        return out
     if len(fam.pieces) != 1:
         raise ValueError("a prescribed inner stress needs a one-piece family (the rat hole)")
     p = fam.pieces[0]
     t_o = float(np.hypot(*p.origin))   # wall label of the outlet edge O (on the wall), t = r
-    tracer.t_sing = t_o
+    tracer.t_sing[0] = t_o
     corner = Corner(tracer)
     t_c1 = float(corner.t_of_eta(1.0))
     out = []
@@ -470,7 +511,7 @@ def solve_characteristics(scene, n_nodes: int | None = None, inner_sigma=None, e
         An ``insert3d`` or ``rathole3d`` scene.
     n_nodes : int, optional
         Chebyshev points in ``t`` per smooth region for the wall and inner-end stresses
-        (default 32); the wall is also traced with ``n + max(4, n // 2)`` points and the finer
+        (default 40); the wall is also traced with ``n + max(4, n // 2)`` points and the finer
         solution returned, their difference being the error estimate.
     inner_sigma : float, optional
         Prescribed effective radial stress on an inflow inner end (rat hole, ``T/k``). [Pa]
@@ -478,14 +519,16 @@ def solve_characteristics(scene, n_nodes: int | None = None, inner_sigma=None, e
         Arc positions of the field (default: the cell centres).
     field : bool
         Also the field at ``(scene.r, eta_out)``: traced at ``n_field`` x ``n_field`` Chebyshev
-        points (default ``min(n_nodes, 24)``) of every region, interpolated.
+        points (default ``min(n_nodes, 32)``) of every region, interpolated.
 
     Returns
     -------
     dict with ``wall``, ``axis`` (inner end), ``sigma`` (field, or None), ``n_modes`` (points of
     the returned solution), ``error_estimate`` (largest wall difference between the two
-    resolutions relative to the largest wall stress), ``field_error_estimate`` (the field at
-    ``n_field`` against its value traced directly, at the wall-table nodes) and ``n_evals``.
+    resolutions relative to the largest wall stress), ``field_error_estimate`` (the field
+    interpolant against characteristics traced midway between its nodes, on both diagonals of
+    each region: where it errs most; relative to the largest wall stress), ``n_evals`` and
+    ``n_regions`` (smooth regions after the adaptive halving).
     """
     n1 = DEFAULT_NODES if n_nodes is None else int(n_nodes)
     if n1 < 4:
@@ -497,25 +540,21 @@ def solve_characteristics(scene, n_nodes: int | None = None, inner_sigma=None, e
     if inner_sigma is None and _is_axis(scene.family.pieces[0]) and len(scene.family.pieces) > 1:
         tracer.cone = ConeTop(scene)
         regs = [r for r in regs if r.j > 0]
-    nodes = Nodes()
-    plan = []
-    for reg in regs:
-        entry = {"reg": reg}
-        if reg.wall:
-            for key, n in (("wall1", n1), ("wall2", n2)):
-                t, x, w = reg.nodes(n)
-                entry[key] = (x, w, nodes.add(t, 1.0, reg.from_top))
-        if reg.inner and inner_sigma is None:
-            t, x, w = reg.nodes(n2)
-            entry["inner"] = (x, w, nodes.add(t, _inner_eta(tracer, reg.j), True))
-        if field:
-            t, x, w = reg.nodes(nf)
-            xi, wi = gauss(nf)
-            lo_e, hi_e = reg.eta_lo(t), reg.eta_hi(t)
-            E = lo_e[:, None] + xi[None, :] * (hi_e - lo_e)[:, None]
-            entry["field"] = (x, w, xi, wi, nodes.add(np.repeat(t, nf), E.ravel(), reg.from_top))
-        plan.append(entry)
-    nodes.trace(tracer, inner_sigma)
+    plan, pending, scale = [], regs, None
+    for depth in range(MAX_SPLITS + 1):
+        entries = _trace_regions(tracer, pending, n1, n2, nf if field else 0, inner_sigma)
+        if scale is None:
+            scale = max([float(np.max(np.abs(e["wall2"][2]))) for e in entries if "wall2" in e] + [1e-300])
+        pending = []
+        for e in entries:
+            if "wall2" in e and depth < MAX_SPLITS:
+                (x1, w1, v1), (x2, _, v2) = e["wall1"], e["wall2"]
+                if np.max(np.abs(barycentric(v1, x1, w1, x2) - v2)) > SPLIT_TOL * scale:
+                    pending += e["reg"].split()   # not yet resolved: halve the interval
+                    continue
+            plan.append(e)
+        if not pending:
+            break
 
     def end_values(key, labels):
         out = np.full(labels.size, np.nan)
@@ -524,11 +563,11 @@ def solve_characteristics(scene, n_nodes: int | None = None, inner_sigma=None, e
             if key not in entry:
                 continue
             reg = entry["reg"]
-            x, w, idx = entry[key]
+            x, w, vals = entry[key]
             tol = 1e-12 * max(1.0, abs(reg.hi))
             sel = (labels >= reg.lo - tol) & (labels <= reg.hi + tol) & ~done
             if np.any(sel):
-                out[sel] = barycentric(nodes.values[idx], x, w, reg.var(labels[sel]))
+                out[sel] = barycentric(vals, x, w, reg.var(labels[sel]))
                 done |= sel
         return out
 
@@ -546,29 +585,71 @@ def solve_characteristics(scene, n_nodes: int | None = None, inner_sigma=None, e
         coarse[cone.rows] = cone.at_rows(np.array([1.0]), fine=False)[:, 0]
     scale = max(float(np.max(np.abs(wall))), 1e-300)
     err = float(np.max(np.abs(wall - coarse)) / scale)
+    n_regions = len(plan)
     sigma, field_err = None, None
     if field:
         eta_out = scene.eta_centres if eta_out is None else np.asarray(eta_out, dtype=float)
         T, E = np.meshgrid(labels, eta_out, indexing="ij")
         tt, ee = T.ravel(), E.ravel()
         chunk = 100_000   # bounded memory: the interpolation matrices are (points x nodes)
-        sigma = np.concatenate([field_values(plan, nodes, tt[i:i + chunk], ee[i:i + chunk])
+        sigma = np.concatenate([field_values(plan, tt[i:i + chunk], ee[i:i + chunk])
                                 for i in range(0, tt.size, chunk)]).reshape(T.shape)
         if cone is not None:
             sigma[cone.rows] = cone.at_rows(eta_out)
-        # check: the field interpolant at the wall-node points against the traced wall
-        probe = [(field_values([e], nodes, _labels(e["reg"], e["wall2"][0]), np.ones(e["wall2"][0].size)),
-                  nodes.values[e["wall2"][2]]) for e in plan if "wall2" in e]
-        field_err = max(float(np.max(np.abs(f - v))) for f, v in probe) / scale
+        # the interpolant against characteristics traced midway between its nodes
+        field_err = max(_probe_error(e) for e in plan) / scale
     return {"wall": wall, "axis": axis, "sigma": sigma, "n_modes": n2, "error_estimate": err,
-            "field_error_estimate": field_err, "n_evals": tracer.n_evals}
+            "field_error_estimate": field_err, "n_evals": tracer.n_evals, "n_regions": n_regions}
 
 
 def _labels(reg, x):
     return x if reg.t_sing is None else reg.t_sing + np.exp(x)
 
 
-def field_values(plan, nodes, t, eta):
+def _probe_error(entry):
+    """Largest difference between the field interpolant and the traced probes of a region. [Pa]"""
+    if "probe" not in entry:
+        return 0.0
+    tp, ep, vals = entry["probe"]
+    return float(np.max(np.abs(field_values([entry], tp, ep) - vals)))
+
+
+def _trace_regions(tracer, regs, n1, n2, nf, inner_sigma):
+    """Trace, in one batch, the wall nodes (``n1`` and ``n2`` Chebyshev points), the inner-end
+    nodes (``n2``) and the field nodes (``nf`` x ``nf``, none if 0) of the regions; returns one
+    entry per region with the interpolation data and the traced values."""
+    nodes, entries = Nodes(), []
+    for reg in regs:
+        entry = {"reg": reg}
+        if reg.wall:
+            for key, n in (("wall1", n1), ("wall2", n2)):
+                t, x, w = reg.nodes(n)
+                entry[key] = (x, w, nodes.add(t, 1.0, reg.from_top))
+        if reg.inner and inner_sigma is None:
+            t, x, w = reg.nodes(n2)
+            entry["inner"] = (x, w, nodes.add(t, _inner_eta(tracer, reg.j), True))
+        if nf:
+            t, x, w = reg.nodes(nf)
+            xi, wi = gauss(nf)
+            lo_e, hi_e = reg.eta_lo(t), reg.eta_hi(t)
+            E = lo_e[:, None] + xi[None, :] * (hi_e - lo_e)[:, None]
+            entry["field"] = (x, w, xi, wi, nodes.add(np.repeat(t, nf), E.ravel(), reg.from_top))
+            # probes midway between nodes (where interpolation errs most), on both diagonals
+            tm = _labels(reg, 0.5 * (x[1:] + x[:-1]))
+            sm = 0.5 * (xi[1:] + xi[:-1])
+            tp, sp = np.concatenate([tm, tm]), np.concatenate([sm, sm[::-1]])
+            ep = reg.eta_lo(tp) + sp * (reg.eta_hi(tp) - reg.eta_lo(tp))
+            entry["probe"] = (tp, ep, nodes.add(tp, ep, reg.from_top))
+        entries.append(entry)
+    nodes.trace(tracer, inner_sigma)
+    for entry in entries:   # node-set indices -> traced values
+        for key in ("wall1", "wall2", "inner", "field", "probe"):
+            if key in entry:
+                entry[key] = entry[key][:-1] + (nodes.values[entry[key][-1]],)
+    return entries
+
+
+def field_values(plan, t, eta):
     """The field interpolant (Chebyshev in ``t``, then in the region's scaled ``eta``) at the
     points ``(t, eta)``."""
     t = np.asarray(t, dtype=float)
@@ -579,11 +660,11 @@ def field_values(plan, nodes, t, eta):
         reg = entry["reg"]
         if "field" not in entry:
             continue
-        x, w, xi, wi, idx = entry["field"]
+        x, w, xi, wi, vals = entry["field"]
         sel = np.nonzero(reg.contains(t, eta) & ~done)[0]
         if sel.size == 0:
             continue
-        V = nodes.values[idx].reshape(x.size, xi.size)
+        V = vals.reshape(x.size, xi.size)
         Vt = barycentric(V.T, x, w, reg.var(t[sel]))    # (n_xi, n_sel)
         tt = np.clip(t[sel], reg.lo, reg.hi)
         lo_e, hi_e = reg.eta_lo(tt), reg.eta_hi(tt)

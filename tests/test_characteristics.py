@@ -8,6 +8,9 @@ import psarc
 from psarc import characteristics as C
 
 INSERT = dict(phi_deg=40.0, phi_w_deg=20.0, phi_wi_deg=15.0, alpha_deg=20.0, height_m=3.0)
+# insert base radius at which the base edge touches the wall (default apex height 1.5 m, insert
+# half-angle 30 deg, alpha 20 deg): r = h tan(alpha) / (1 + tan(alpha) / tan(a_i))
+TOUCH = 1.5 * np.tan(np.radians(20.0)) / (1.0 + np.tan(np.radians(20.0)) / np.tan(np.radians(30.0)))
 RATHOLE = dict(phi_deg=40.0, phi_w_deg=20.0, alpha_deg=20.0, height_m=3.0, cohesion_Pa=2000.0,
                outlet_half_width_m=0.2, rathole_half_angle_deg=5.0)
 
@@ -69,13 +72,14 @@ def test_axis_piece_equals_the_plain_cone_spectral_solution():
 
 
 @pytest.mark.parametrize("case,params", [("insert3d", INSERT), ("rathole3d", RATHOLE)])
-def test_spectral_convergence_and_estimate(case, params):
+def test_spectral_convergence_and_estimate(case, params, monkeypatch):
     # Chebyshev points in t per piece: the two-resolution estimate falls geometrically (by at
     # least 3 per 4 points; measured 5.5 and 14 insert, 110 and 130 rat hole) and bounds the
     # error of the returned solution against a finer one (n = 48, i.e. 72 points).
     sc = psarc.build_scene(case, **params)
     inner = sc.T / sc.k_ratio if case == "rathole3d" else None
     ref = C.solve_characteristics(sc, 48, inner_sigma=inner, field=False)
+    monkeypatch.setattr(C, "MAX_SPLITS", 0)   # the fixed-region convergence
     est, err = [], []
     for n in (8, 12, 16):
         s = C.solve_characteristics(sc, n, inner_sigma=inner, field=False)
@@ -84,6 +88,24 @@ def test_spectral_convergence_and_estimate(case, params):
     assert est[0] > 3 * est[1] > 9 * est[2]
     assert all(e <= s for e, s in zip(err, est))
     assert ref["error_estimate"] < 1e-8
+
+
+@pytest.mark.parametrize("case,params", [("insert3d", INSERT), ("rathole3d", RATHOLE),
+                                         ("insert3d", dict(INSERT, insert_base_radius_m=0.999 * TOUCH))])
+def test_adaptive_regions_meet_the_tolerance(case, params, monkeypatch):
+    # With few points per region (12) the regions are halved until the coarse wall interpolant
+    # meets SPLIT_TOL: the estimate is then below it, and the error against a fine, fixed
+    # solution below 1e-8 (the issue 8 target); an insert whose base nearly touches the wall
+    # (the base radius at 0.999 of the wall radius there) included.
+    sc = psarc.build_scene(case, **params)
+    inner = sc.T / sc.k_ratio if case == "rathole3d" else None
+    ref = C.solve_characteristics(sc, 64, inner_sigma=inner, field=False)
+    s = C.solve_characteristics(sc, 12, inner_sigma=inner, field=False)
+    monkeypatch.setattr(C, "MAX_SPLITS", 0)
+    fixed = C.solve_characteristics(sc, 12, inner_sigma=inner, field=False)
+    assert s["n_regions"] > fixed["n_regions"] and fixed["error_estimate"] > C.SPLIT_TOL
+    assert s["error_estimate"] < C.SPLIT_TOL * 10
+    assert np.max(np.abs(s["wall"] - ref["wall"])) / np.max(ref["wall"]) < 1e-8
 
 
 @pytest.mark.parametrize("case,params", [("insert3d", INSERT), ("rathole3d", RATHOLE)])
