@@ -23,8 +23,8 @@ interpolation across the arc; a traced characteristic needs neither (docs/numeri
 
 Ingredients:
 
-* the arc parameters ``(z_c, x_c, R, theta_a)`` and their t-derivatives, interpolated per
-  inner-boundary piece on Chebyshev points (they are analytic on a piece, affine on a line);
+* the arc parameters ``(z_c, x_c, R, theta_a)`` and their t-derivatives in closed form on
+  every inner-boundary piece (affine on a line; a pencil through one wall point);
 * ``b_eta`` differentiated analytically;
 * scipy's DOP853 (explicit Runge-Kutta of order 8, adaptive) on all characteristics of a
   piece at once, in a normalised variable ``tau in [0, 1]``; a piece end restarts it because
@@ -70,31 +70,38 @@ def _is_axis(piece) -> bool:
 
 class ArcTable:
     """Arc parameters ``p = (z_c, x_c, R, theta_a)`` and ``dp = dp/dt`` of an annular family
-    on each piece: exact and affine in ``t`` on a line piece (theta_a fixed, docs/theory-insert.md
-    I-1), a Chebyshev interpolant on ``n`` points on a pencil (analytic there: 21 points give
-    round-off, measured)."""
+    on each piece, in closed form (the contact conditions of docs/theory-insert.md I-3 solved
+    by hand; checked against the family's Newton-Raphson solution in the tests):
 
-    def __init__(self, family, n: int = 21):
+    * a line piece: ``theta_a = theta_c`` fixed, ``(l, R)`` affine in ``t``
+      (:func:`psarc.annular.closed_form_line_arc`), so ``p(t) = p(t_lo) + (t - t_lo) dp``;
+    * a pencil (every arc through the wall point ``W`` with the wall angle, inner end
+      ``Q = Q_0 + l d`` with ``l = t_hi - t``): with ``D = Q - W``, the centre is
+      ``C = W - R n_w`` and ``|Q - C| = R`` gives ``R = -|D|^2 / (2 D.n_w)``; ``theta_a`` is the
+      angle of ``(Q - C)/R``.
+    """
+
+    def __init__(self, family):
         self.family = family
         self.tables = []
+        self.n_w = unit_normal(family.theta_w, family.s)
         e_w = np.array([math.sin(family.alpha), math.cos(family.alpha)])
-        n_w = unit_normal(family.theta_w, family.s)
         for piece in family.pieces:
-            t, w = lobatto(n if piece.kind != LINE else 2, piece.t_lo, piece.t_hi)
-            u, du = solve_arcs(t, piece, family.alpha, family.theta_w, s=family.s)
-            wl = np.asarray(piece.wall_label(t), dtype=float) * np.ones(t.size)
-            R, dR = u[:, 1], du[:, 1]
-            c = wl[:, None] * e_w - R[:, None] * n_w
-            dc = (e_w if piece.kind == LINE else 0.0 * e_w) - dR[:, None] * n_w
-            vals = np.column_stack([c, R, u[:, 2], dc, dR, du[:, 2]])
-            if _is_axis(piece):   # crown exactly on the axis: z_c = 0 (round-off would be 1e-17)
-                vals[:, 0] = 0.0
-                vals[:, 4] = 0.0
-            if piece.kind == LINE:   # p(t) = p(t_lo) + (t - t_lo) dp, dp constant, theta_a fixed
-                vals[:, 7] = 0.0
-                self.tables.append((LINE, t[0], vals[0, :4].copy(), vals[0, 4:].copy()))
+            if piece.kind == LINE:
+                t = np.array([piece.t_lo, piece.t_hi])
+                u, du = solve_arcs(t, piece, family.alpha, family.theta_w, s=family.s)
+                wl = np.asarray(piece.wall_label(t), dtype=float) * np.ones(2)
+                c = wl[0] * e_w - u[0, 1] * self.n_w
+                dc = e_w - du[0, 1] * self.n_w
+                p0 = np.array([c[0], c[1], u[0, 1], u[0, 2]])
+                dp = np.array([dc[0], dc[1], du[0, 1], 0.0])
+                if _is_axis(piece):   # crown exactly on the axis: z_c = 0 (round-off would be 1e-17)
+                    p0[0], dp[0] = 0.0, 0.0
+                self.tables.append((LINE, piece.t_lo, p0, dp))
             else:
-                self.tables.append((piece.kind, t, w, vals.T.copy()))
+                W = float(piece.shift) * e_w
+                self.tables.append((piece.kind, W, np.asarray(piece.origin, float),
+                                    np.asarray(piece.direction, float), piece.t_hi))
 
     def __call__(self, j: int, t):
         """``p, dp`` (each shape ``(4, n)``) of piece ``j`` at the labels ``t``."""
@@ -103,9 +110,23 @@ class ArcTable:
         if tab[0] == LINE:
             _, t0, p0, dp = tab
             return p0[:, None] + dp[:, None] * (t - t0), np.repeat(dp[:, None], t.size, axis=1)
-        _, nodes, w, vals = tab
-        out = barycentric(vals, nodes, w, np.clip(t, nodes[0], nodes[-1]))
-        return out[:4], out[4:]
+        _, W, q0, d, t_hi = tab
+        s, n_w = self.family.s, self.n_w
+        l = t_hi - t
+        Dz, Dx = q0[0] + l * d[0] - W[0], q0[1] + l * d[1] - W[1]
+        DD, Dn = Dz * Dz + Dx * Dx, Dz * n_w[0] + Dx * n_w[1]
+        R = -DD / (2.0 * Dn)
+        # d/dt: D_t = -d
+        DD_t, Dn_t = -2.0 * (Dz * d[0] + Dx * d[1]), -(d[0] * n_w[0] + d[1] * n_w[1])
+        R_t = -(DD_t * Dn - DD * Dn_t) / (2.0 * Dn * Dn)
+        uz, ux = Dz / R + n_w[0], Dx / R + n_w[1]          # n(theta_a) = (sin, s cos)
+        uz_t = -d[0] / R - Dz * R_t / (R * R)
+        ux_t = -d[1] / R - Dx * R_t / (R * R)
+        tha = np.arctan2(uz, s * ux)
+        tha_t = s * (ux * uz_t - uz * ux_t)
+        p = np.stack([W[0] - R * n_w[0], W[1] - R * n_w[1], R, tha])
+        dp = np.stack([-R_t * n_w[0], -R_t * n_w[1], R_t, tha_t])
+        return p, dp
 
 
 def rates(p, dp, eta, s: int, theta_w: float, k_ratio: float, gamma: float, line: bool = False):
@@ -422,12 +443,18 @@ class Region:
         return [Region(self.j, self.lo, mid, self.from_top, *self._args),
                 Region(self.j, mid, self.hi, self.from_top, *self._args)]
 
+    def bounds(self, t):
+        """``eta_lo(t), eta_hi(t)`` (on the distinct labels only: a field repeats each arc's label
+        once per cell, and the corner characteristic's inverse costs a Newton-Raphson solve)."""
+        u, inv = np.unique(np.clip(np.asarray(t, dtype=float), self.lo, self.hi), return_inverse=True)
+        return self.eta_lo(u)[inv], self.eta_hi(u)[inv]
+
     def contains(self, t, eta):
         tol = 1e-12 * max(1.0, abs(self.hi))
         t = np.asarray(t, dtype=float)
         inside = (t >= self.lo - tol) & (t <= self.hi + tol)
-        tt = np.clip(t, self.lo, self.hi)
-        return inside & (eta >= self.eta_lo(tt) - 1e-12) & (eta <= self.eta_hi(tt) + 1e-12)
+        lo_e, hi_e = self.bounds(t)
+        return inside & (eta >= lo_e - 1e-12) & (eta <= hi_e + 1e-12)
 
 
 def similarity_label(fam, piece, near: float = 0.1):
@@ -534,7 +561,7 @@ def solve_characteristics(scene, n_nodes: int | None = None, inner_sigma=None, e
     if n1 < 4:
         raise ValueError(f"n_modes must be at least 4, got {n1}")
     n2 = n1 + max(4, n1 // 2)
-    nf = min(n1, FIELD_NODES) if n_field is None else int(n_field)
+    nf = min(n1, FIELD_NODES) if n_field is None else n_field
     tracer = Tracer(scene)
     regs = regions(tracer, inner_sigma)
     if inner_sigma is None and _is_axis(scene.family.pieces[0]) and len(scene.family.pieces) > 1:
@@ -629,14 +656,16 @@ def _trace_regions(tracer, regs, n1, n2, nf, inner_sigma):
             t, x, w = reg.nodes(n2)
             entry["inner"] = (x, w, nodes.add(t, _inner_eta(tracer, reg.j), True))
         if nf:
-            t, x, w = reg.nodes(nf)
-            xi, wi = gauss(nf)
+            nt, ne = (nf, nf) if np.ndim(nf) == 0 else nf
+            t, x, w = reg.nodes(nt)
+            xi, wi = gauss(ne)
             lo_e, hi_e = reg.eta_lo(t), reg.eta_hi(t)
             E = lo_e[:, None] + xi[None, :] * (hi_e - lo_e)[:, None]
-            entry["field"] = (x, w, xi, wi, nodes.add(np.repeat(t, nf), E.ravel(), reg.from_top))
+            entry["field"] = (x, w, xi, wi, nodes.add(np.repeat(t, ne), E.ravel(), reg.from_top))
             # probes midway between nodes (where interpolation errs most), on both diagonals
             tm = _labels(reg, 0.5 * (x[1:] + x[:-1]))
             sm = 0.5 * (xi[1:] + xi[:-1])
+            sm = sm[np.round(np.linspace(0, sm.size - 1, tm.size)).astype(int)]
             tp, sp = np.concatenate([tm, tm]), np.concatenate([sm, sm[::-1]])
             ep = reg.eta_lo(tp) + sp * (reg.eta_hi(tp) - reg.eta_lo(tp))
             entry["probe"] = (tp, ep, nodes.add(tp, ep, reg.from_top))
@@ -666,8 +695,7 @@ def field_values(plan, t, eta):
             continue
         V = vals.reshape(x.size, xi.size)
         Vt = barycentric(V.T, x, w, reg.var(t[sel]))    # (n_xi, n_sel)
-        tt = np.clip(t[sel], reg.lo, reg.hi)
-        lo_e, hi_e = reg.eta_lo(tt), reg.eta_hi(tt)
+        lo_e, hi_e = reg.bounds(t[sel])
         width = np.maximum(hi_e - lo_e, 1e-300)
         s = (eta[sel] - lo_e) / width
         diff = s[:, None] - xi[None, :]

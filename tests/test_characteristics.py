@@ -44,7 +44,7 @@ def test_rates_match_the_conservation_law(case, params):
 
 
 def test_arc_table_reproduces_the_family():
-    # exact (affine) on the line pieces; 21 Chebyshev points on the apex-zone pencil: round-off
+    # closed forms: affine on the line pieces, the pencil's circle through W and Q: round-off
     sc = psarc.build_scene("insert3d", **INSERT)
     fam, tab = sc.family, C.ArcTable(sc.family)
     for j, p in enumerate(fam.pieces):

@@ -245,7 +245,9 @@ def bench_case(case: str, cells, modes, repeats: int) -> dict:
     order_w = fit_order([r["h"] for r in expl[-3:]], [r["err_wall"] for r in expl[-3:]])
     order_a = fit_order([r["h"] for r in expl[-3:]], [r["err_axis"] for r in expl[-3:]])
     rate = fit_rate([r["h"] for r in acc], [r["err_wall"] for r in acc])
-    hit = [r for r in acc if r["err_wall"] <= TARGET_ERR]
+    # the fastest setting that reaches the target (the adaptive annular solver is slower with
+    # fewer points per region: it halves its regions more often)
+    hit = sorted((r for r in acc if r["err_wall"] <= TARGET_ERR), key=lambda r: r["time_s"])
     wall_only = None
     if hit and case in ANNULAR:   # the wall and inner-end stresses alone, without the field
         from psarc.characteristics import solve_characteristics
@@ -559,7 +561,7 @@ def write_report(path: Path, png: Path, bench, limits, sweeps, apex, extremes, a
         "of powers; it falls back to the (scaled) augmented exponential where the split would "
         "cancel digits (nearly frictionless walls) or `g I - M` is ill conditioned.\n")
     add("## 4. Targets of issue 8\n")
-    add("| case | accurate: first n_modes to 1e-8 | its time [ms] | target 50 ms | explicit at "
+    add("| case | accurate: fastest n_modes to 1e-8 | its time [ms] | target 50 ms | explicit at "
         "default grid [ms] | target 50 ms | legacy [ms] | target 2 s |")
     add("|---|---|---:|---|---:|---|---:|---|")
     for res in bench:
