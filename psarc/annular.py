@@ -380,12 +380,20 @@ class AnnularFamily:
     def arcs(self, r):
         """Arc parameters for an array of labels: two arrays of shape ``r.shape + (4,)``."""
         r = np.asarray(r, dtype=float)
+        memo = self.__dict__.setdefault("_arrays", {})   # whole label arrays: the march asks for
+        key = (r.shape, r.tobytes())                      # the same arcs many times
+        if key in memo:
+            return memo[key]
         flat = r.ravel()
         self._fill_cache(flat)
         cache = self.__dict__["_cache"]
         vals = [cache[x] if x in cache else self.arc(x) for x in flat.tolist()]
         p = np.array([v[0] for v in vals]).reshape(r.shape + (4,))
         dp = np.array([v[1] for v in vals]).reshape(r.shape + (4,))
+        p.flags.writeable = False
+        dp.flags.writeable = False
+        if len(memo) < 64:
+            memo[key] = (p, dp)
         return p, dp
 
     # ---- positions --------------------------------------------------------------------
