@@ -551,8 +551,8 @@ def solve_characteristics(scene, n_nodes: int | None = None, inner_sigma=None, e
     Returns
     -------
     dict with ``wall``, ``axis`` (inner end), ``sigma`` (field, or None), ``n_modes`` (points of
-    the returned solution), ``error_estimate`` (largest wall difference between the two
-    resolutions relative to the largest wall stress), ``field_error_estimate`` (the field
+    the returned solution), ``error_estimate`` (largest difference of the wall and inner-end
+    stresses between the two resolutions, relative to the largest wall stress), ``field_error_estimate`` (the field
     interpolant against characteristics traced midway between its nodes, on both diagonals of
     each region: where it errs most; relative to the largest wall stress), ``n_evals`` and
     ``n_regions`` (smooth regions after the adaptive halving).
@@ -574,9 +574,13 @@ def solve_characteristics(scene, n_nodes: int | None = None, inner_sigma=None, e
             scale = max([float(np.max(np.abs(e["wall2"][2]))) for e in entries if "wall2" in e] + [1e-300])
         pending = []
         for e in entries:
-            if "wall2" in e and depth < MAX_SPLITS:
-                (x1, w1, v1), (x2, _, v2) = e["wall1"], e["wall2"]
-                if np.max(np.abs(barycentric(v1, x1, w1, x2) - v2)) > SPLIT_TOL * scale:
+            if depth < MAX_SPLITS:
+                miss = 0.0
+                for k1, k2 in (("wall1", "wall2"), ("inner1", "inner")):
+                    if k2 in e:
+                        (x1, w1, v1), (x2, _, v2) = e[k1], e[k2]
+                        miss = max(miss, float(np.max(np.abs(barycentric(v1, x1, w1, x2) - v2))))
+                if miss > SPLIT_TOL * scale:
                     pending += e["reg"].split()   # not yet resolved: halve the interval
                     continue
             plan.append(e)
@@ -603,15 +607,17 @@ def solve_characteristics(scene, n_nodes: int | None = None, inner_sigma=None, e
     coarse = end_values("wall1", labels)
     if inner_sigma is None:
         axis = end_values("inner", labels)
+        axis_coarse = end_values("inner1", labels)
     else:
-        axis = np.full(labels.size, float(inner_sigma))
+        axis = axis_coarse = np.full(labels.size, float(inner_sigma))
     cone = tracer.cone
     if cone is not None:
         ends = cone.at_rows(np.array([1.0, 0.0]))
         wall[cone.rows], axis[cone.rows] = ends[:, 0], ends[:, 1]
-        coarse[cone.rows] = cone.at_rows(np.array([1.0]), fine=False)[:, 0]
+        ends = cone.at_rows(np.array([1.0, 0.0]), fine=False)
+        coarse[cone.rows], axis_coarse[cone.rows] = ends[:, 0], ends[:, 1]
     scale = max(float(np.max(np.abs(wall))), 1e-300)
-    err = float(np.max(np.abs(wall - coarse)) / scale)
+    err = float(max(np.max(np.abs(wall - coarse)), np.max(np.abs(axis - axis_coarse))) / scale)
     n_regions = len(plan)
     sigma, field_err = None, None
     if field:
@@ -653,8 +659,9 @@ def _trace_regions(tracer, regs, n1, n2, nf, inner_sigma):
                 t, x, w = reg.nodes(n)
                 entry[key] = (x, w, nodes.add(t, 1.0, reg.from_top))
         if reg.inner and inner_sigma is None:
-            t, x, w = reg.nodes(n2)
-            entry["inner"] = (x, w, nodes.add(t, _inner_eta(tracer, reg.j), True))
+            for key, n in (("inner1", n1), ("inner", n2)):
+                t, x, w = reg.nodes(n)
+                entry[key] = (x, w, nodes.add(t, _inner_eta(tracer, reg.j), True))
         if nf:
             nt, ne = (nf, nf) if np.ndim(nf) == 0 else nf
             t, x, w = reg.nodes(nt)
@@ -672,7 +679,7 @@ def _trace_regions(tracer, regs, n1, n2, nf, inner_sigma):
         entries.append(entry)
     nodes.trace(tracer, inner_sigma)
     for entry in entries:   # node-set indices -> traced values
-        for key in ("wall1", "wall2", "inner", "field", "probe"):
+        for key in ("wall1", "wall2", "inner1", "inner", "field", "probe"):
             if key in entry:
                 entry[key] = entry[key][:-1] + (nodes.values[entry[key][-1]],)
     return entries

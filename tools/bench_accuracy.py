@@ -210,6 +210,8 @@ def bench_case(case: str, cells, modes, repeats: int) -> dict:
     _, t_acc = timed(lambda: psarc.solve(case, method="accurate", **base), 1)
     if t_acc > 1.0:       # a slow spectral solver (annular families): a shorter sweep
         cells, modes = cells[:4], tuple(m for m in modes if m <= 12)
+    if case in ANNULAR:   # the characteristics' default is 40 points per region
+        modes = tuple(modes) + (32, 40)
     rows = []
     # (b) explicit march over n_cells, automatic stable n_arcs
     for n in cells:
@@ -249,12 +251,16 @@ def bench_case(case: str, cells, modes, repeats: int) -> dict:
     # fewer points per region: it halves its regions more often)
     hit = sorted((r for r in acc if r["err_wall"] <= TARGET_ERR), key=lambda r: r["time_s"])
     wall_only = None
-    if hit and case in ANNULAR:   # the wall and inner-end stresses alone, without the field
+    if hit and case in ANNULAR:   # the wall and inner-end stresses alone (same values), no field
         from psarc.characteristics import solve_characteristics
         sc = psarc.build_scene(case, **base)
         inner = sc.T / sc.k_ratio if case == "rathole3d" else None
-        _, t = timed(lambda: solve_characteristics(sc, hit[0]["m"], inner_sigma=inner, field=False), repeats)
-        wall_only = (hit[0]["knob"], t)
+        times = []
+        for r in hit:
+            _, t = timed(lambda: solve_characteristics(sc, r["m"], inner_sigma=inner, field=False), repeats)
+            times.append((t, r["knob"]))
+        t, knob = min(times)
+        wall_only = (knob, t)
     return dict(case=case, rows=rows, order_wall=order_w, order_axis=order_a, spectral_rate=rate,
                 ref_estimate=ref_est, first_to_target=hit[0] if hit else None, wall_only=wall_only,
                 explicit_default=next(r for r in expl if r["knob"] == "n_cells=40"),
@@ -586,11 +592,13 @@ def write_report(path: Path, png: Path, bench, limits, sweeps, apex, extremes, a
     for r in bench:
         if r.get("wall_only"):
             knob, t = r["wall_only"]
-            add(f"- {r['case']} (method of characteristics, `psarc.characteristics`): at {knob} "
-                f"the wall and inner-end stresses alone take {1e3 * t:.0f} ms "
-                f"({'met' if t < TARGET_ACCURATE_S else 'MISSED'}); the rest of `psarc.solve`'s "
+            add(f"- {r['case']} (method of characteristics, `psarc.characteristics`): the wall "
+                f"and inner-end stresses alone (`solve_characteristics(scene, n, field=False)`, "
+                f"the same values, scene built beforehand), fastest at {knob}: {1e3 * t:.0f} ms "
+                f"({'met' if t < TARGET_ACCURATE_S else 'MISSED'}). The rest of `psarc.solve`'s "
                 "time is the field, traced on a tensor grid of Chebyshev points per region and "
-                "interpolated to the cells (for the hoop stress and the field table).")
+                "interpolated to the cells (for the hoop stress and the field table), and the "
+                "scene's grid.")
     add("")
     add("The explicit march's time is set by the number of steps, and the hoppers need many: "
         "the wall cells carry a large side-flux coefficient (Courant number per unit `dr/r` of ~270 at `n_cells=40`, growing "
