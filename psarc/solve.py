@@ -114,10 +114,14 @@ def solve(case: str, method: str = "explicit", *, n_modes: int | None = None, **
         with a conical insert), ``"rathole3d"`` (cone hopper with a conical rat hole).
     method : {"explicit", "accurate"}
         ``"explicit"``: the reference first-order march shared with the QBasic programs and the
-        spreadsheets. ``"accurate"``: the spectral solver of the same continuous equations,
-        with an error estimate in ``Result.meta["error_estimate"]``.
+        spreadsheets. ``"accurate"``: a high-accuracy solver of the same continuous equations
+        (spectral for the centred families, :mod:`psarc.accurate`; the method of
+        characteristics for insert3d and rathole3d, :mod:`psarc.characteristics`), with an
+        error estimate in ``Result.meta["error_estimate"]``.
     n_modes : int, optional
-        Chebyshev modes of the accurate solver (default 24, checked against 36).
+        Chebyshev modes of the spectral solver (default 24, checked against 36); for the
+        method of characteristics, Chebyshev points per smooth region (default 40, checked
+        against 60, regions halved until they agree to 1e-8).
     **params
         The case's parameters, SI units in the names (``phi_deg``, ``phi_w_deg``,
         ``rho_kg_m3``, ``state``, ``surcharge_Pa``, ``cohesion_Pa``, ``J``, ``g``,

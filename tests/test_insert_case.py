@@ -173,3 +173,10 @@ def test_hoop_stress_agrees_with_the_core_on_the_axis_piece():
     core = cone.field.sigma_phi_Pa.to_numpy().reshape(-1, 40)
     diff = np.abs(mine - core)[:-2] / np.abs(core).max()
     assert diff.max() <= 3e-4
+
+
+def test_subnormal_insert_angle_is_refused():
+    # 5e-324 deg is inside the documented range (0, 90) but its sine underflows to 0 in
+    # radians: a clear refusal naming the parameter (found by the property test)
+    with pytest.raises(ValueError, match="insert_half_angle_deg"):
+        psarc.solve("insert3d", **{**BASE, "insert_half_angle_deg": 5e-324})

@@ -132,6 +132,8 @@ def test_errors():
         psarc.solve("rathole3d", **{**BASE, "outlet_half_width_m": 1.5})
     with pytest.raises(ValueError, match="state must be one of active; got 'passive'"):
         psarc.solve("rathole3d", **{**BASE, "state": "passive"})
+    with pytest.raises(ValueError, match="last arc's wall length underflows"):
+        psarc.solve("rathole3d", **{**BASE, "apex_cutoff": 1e-29})   # found by the property test
     with pytest.raises(ValueError, match="method must be one of"):
         psarc.solve("rathole3d", method="spectral", **BASE)
 

@@ -688,6 +688,13 @@ def write_report(path: Path, png: Path, bench, limits, sweeps, apex, extremes, a
             "narrows (largest Courant number 1.32 at 0.999 of touching, 1.55 at 0.9999, before the "
             "fix). `psarc.annular.family_grid` now measures every step and splits those above 0.9. "
             f"Measured now: {vals} (tests/test_numerics_extremes.py).")
+    add("- **Annular accurate solver** (replaced): the Chebyshev method of lines across the arcs "
+        "(`psarc.accurate_annular`, removed) reached 2e-5 in 10 s on insert3d and did not cover "
+        "the rat hole: the insert's apex zone has a source and a sink of characteristics inside "
+        "each arc, and a rat hole's corner sends a jump along one characteristic. The method of "
+        "characteristics (`psarc.characteristics`, docs/theory-insert.md I-11) traces each "
+        "wall, inner-end and field point back to where its stress is known, with adaptive "
+        "halving of the smooth regions; both cases now reach 1e-8 (tables above).")
     add("- **Suggested `n_arcs`** (fixed): the refusal suggested `ceil(n nu_max)`, right for "
         "uniform steps only (wedge2d with `n_arcs=1` was told 271 where 1848 are needed). "
         "`psarc.solve.minimum_stable_n_arcs` now inverts each grid rule exactly (uniform silo "

@@ -81,6 +81,10 @@ def build_scene(p):
         raise ValueError(f"outlet_half_width_m must be below the top radius {r_top * math.sin(alpha):.6g} m; "
                          f"got {p['outlet_half_width_m']}")
     r_end = r_o + p["apex_cutoff"] * (r_top - r_o)
+    if not r_end - r_o > 1e-12 * r_o:   # the similar arcs about the outlet edge shrink to nothing
+        raise ValueError(f"the last arc's wall length underflows: apex_cutoff={p['apex_cutoff']!r} puts it "
+                         f"within {r_end - r_o:.3g} m of the outlet edge (label {r_o:.6g} m); use apex_cutoff >= "
+                         f"{1e-12 * r_o / (r_top - r_o):.3g}")
     fam = rathole_family(alpha, psi_w, p["outlet_half_width_m"], rathole_half_angle(p), r_top, r_end)
     eta_faces = np.linspace(0.0, 1.0, p["n_cells"] + 1)
     t = family_grid(fam, eta_faces, k, p["n_arcs"], singular_labels=[r_o])
