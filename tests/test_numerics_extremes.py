@@ -145,3 +145,26 @@ def test_insert_nearly_touching_wall(fraction):
     res = solve_strict("insert3d", "explicit", insert_base_radius_m=fraction * touch)
     check_finite(res)
     assert res.meta["max_courant"] <= 0.9 + 1e-12
+    # the method of characteristics resolves the narrowing gap (similar arcs about the point
+    # where the insert line meets the wall, ln-spaced points, adaptive halving): its estimate
+    # stays at the issue 8 target (measured 4e-12 to 8e-11)
+    acc = solve_strict("insert3d", "accurate", insert_base_radius_m=fraction * touch)
+    check_finite(acc)
+    assert acc.meta["error_estimate"] < 1e-8
+
+
+@pytest.mark.parametrize("label,params", [
+    ("surcharge 1e9 Pa", dict(surcharge_Pa=1e9)),
+    ("cohesion 1e7 Pa", dict(cohesion_Pa=1e7)),
+    ("alpha = 58 deg", dict(alpha_deg=58.0)),
+    ("outlet 1e-9 m", dict(outlet_half_width_m=1e-9)),
+    ("phi_w = 0", dict(phi_w_deg=0.0)),
+])
+def test_rathole_extremes_accurate(label, params):
+    """Rat hole (active, cohesive) on extreme inputs: both solvers finite, the characteristics'
+    estimate at the issue 8 target (measured 1e-14 to 7e-10, docs/numerics.md section 6)."""
+    p = dict(dict(cohesion_Pa=2000.0, rathole_half_angle_deg=5.0), **params)
+    for method in ("explicit", "accurate"):
+        res = solve_strict("rathole3d", method, **p)
+        check_finite(res)
+    assert res.meta["error_estimate"] < 1e-8
