@@ -13,7 +13,8 @@ is the ordinary differential equation (docs/theory-insert.md I-12)::
 so the stress at a point ``(t_i, eta_i)`` follows from tracing its characteristic back (up) to
 where it starts: the top arc (``sigma = sigma_top``) or, for a rat hole, the traction-free
 surface ``eta = 0`` (``sigma = T / k``, an inflow face). With ``G = exp(int P)`` and
-``I = int Q G`` integrated along the way, ``sigma(t_i) = G sigma_start + I``.
+``I = int Q G`` integrated along the way, ``sigma(t_i) = G sigma_start + I`` (carried as
+``ln G`` and ``J = I / G``: ``G`` can overflow where ``sigma`` does not).
 
 Why characteristics and not collocation across the arcs: the insert's apex zone (a pencil of
 arcs through one wall point) has characteristics that converge and diverge inside the arc,
@@ -266,10 +267,14 @@ class Tracer:
             raise ValueError(f"the characteristic solver failed: {sol.message}")
         return sol.y[:, -1]
 
-    def up_in_t(self, j, t0, t1, eta0, G0, I0):
+    def up_in_t(self, j, t0, t1, eta0, lnG0, J0):
         """Trace characteristics on piece ``j`` from labels ``t0`` up to ``t1`` (arrays), with
         ``t`` as the variable (``ln(t - t_sing)`` towards a singular label, where the arcs are
-        similar and the paths follow power laws): returns ``eta, G, I`` at ``t1``."""
+        similar and the paths follow power laws): returns ``eta, ln G, J`` at ``t1``.
+
+        ``ln G`` and ``J = I / G`` (``d ln G = P dt``, ``dJ = (Q - P J) dt``) instead of ``G``
+        and ``I``: the amplification ``G`` can overflow on stiff inputs (phi near 90 deg) where
+        the stress ``sigma = G (sigma_start + J)`` itself does not."""
         n = t0.size
         ts = self.t_sing.get(j)
         if ts is None:
@@ -285,31 +290,31 @@ class Tracer:
                 return ts + d, d * du
 
         def fun(tau, y):
-            eta, G = y[:n], y[n:2 * n]
+            eta, J = y[:n], y[2 * n:]
             t, dt_dtau = label(tau)
             vel, P, Q = self._rates(j, t, eta)
-            return np.concatenate([dt_dtau * vel, dt_dtau * P * G, dt_dtau * Q * G])
+            return np.concatenate([dt_dtau * vel, dt_dtau * P, dt_dtau * (Q - P * J)])
 
-        y = self._integrate(fun, np.concatenate([eta0, G0, I0]), n)
+        y = self._integrate(fun, np.concatenate([eta0, lnG0, J0]), n)
         return y[:n], y[n:2 * n], y[2 * n:]
 
     def to_inner_in_eta(self, j, t0, eta0):
         """Trace characteristics on piece ``j`` from ``(t0, eta0)`` back to the inner end
         ``eta = 0``, with ``eta`` as the variable (needs ``b < 0``, as on a rat hole), and
-        ``u = ln(t - t_sing)`` as the unknown for the label: returns ``t, G, I`` there."""
+        ``u = ln(t - t_sing)`` as the unknown for the label: returns ``t, ln G, J`` there."""
         n = t0.size
         ts = self.t_sing.get(j)
         ts = float(np.min(t0)) - 1.0 if ts is None else ts
 
         def fun(tau, y):
-            u, G = y[:n], y[n:2 * n]
+            u, J = y[:n], y[2 * n:]
             d = np.exp(u)
             eta = eta0 * (1.0 - tau)
             vel, P, Q = self._rates(j, ts + d, eta)
             dt_dtau = -eta0 / vel
-            return np.concatenate([dt_dtau / d, dt_dtau * P * G, dt_dtau * Q * G])
+            return np.concatenate([dt_dtau / d, dt_dtau * P, dt_dtau * (Q - P * J)])
 
-        y = self._integrate(fun, np.concatenate([np.log(t0 - ts), np.ones(n), np.zeros(n)]), n)
+        y = self._integrate(fun, np.concatenate([np.log(t0 - ts), np.zeros(n), np.zeros(n)]), n)
         return ts + np.exp(y[:n]), y[n:2 * n], y[2 * n:]
 
     def piece_index(self, t):
@@ -322,11 +327,11 @@ class Tracer:
         return idx
 
     def to_top(self, t, eta):
-        """``eta, G, I`` of the characteristics through ``(t, eta)`` traced up to the top arc
+        """``eta, ln G, J`` of the characteristics through ``(t, eta)`` traced up to the top arc
         (with a :class:`ConeTop`: to the axis piece's lowest arc)."""
         t = np.asarray(t, dtype=float).copy()
         eta = np.asarray(eta, dtype=float).copy()
-        G, I = np.ones(t.size), np.zeros(t.size)
+        lnG, J = np.zeros(t.size), np.zeros(t.size)
         piece = self.piece_index(t)
         last = 0 if self.cone is None else 1
         if self.cone is not None and np.any(piece < 1):
@@ -336,10 +341,11 @@ class Tracer:
             if sel.size == 0:
                 continue
             t_hi = self.fam.pieces[j].t_hi
-            eta[sel], G[sel], I[sel] = self.up_in_t(j, t[sel], np.full(sel.size, t_hi), eta[sel], G[sel], I[sel])
+            eta[sel], lnG[sel], J[sel] = self.up_in_t(j, t[sel], np.full(sel.size, t_hi), eta[sel],
+                                                      lnG[sel], J[sel])
             t[sel] = t_hi
             piece[sel] = j - 1
-        return eta, G, I
+        return eta, lnG, J
 
     def stress(self, t, eta, inner_sigma=None, from_top=None):
         """Effective radial stress at the points ``(t, eta)`` (1-D arrays).
@@ -357,14 +363,14 @@ class Tracer:
                    else np.asarray(from_top, dtype=bool))
             below = np.nonzero(~top & (eta > 0.0))[0]
             if below.size:
-                _, G, I = self.to_inner_in_eta(0, t[below], eta[below])
-                out[below] = G * inner_sigma + I
+                _, lnG, J = self.to_inner_in_eta(0, t[below], eta[below])
+                out[below] = np.exp(lnG) * (inner_sigma + J)
             out[~top & (eta <= 0.0)] = inner_sigma
         sel = np.nonzero(top)[0]
         if sel.size:
-            eta_top, G, I = self.to_top(t[sel], eta[sel])
+            eta_top, lnG, J = self.to_top(t[sel], eta[sel])
             start = self.scene.sigma_top_eff if self.cone is None else self.cone.bottom(eta_top)
-            out[sel] = G * start + I
+            out[sel] = np.exp(lnG) * (start + J)
         return out
 
 
@@ -379,32 +385,49 @@ def gauss(m: int):
 
 class Corner:
     """The characteristic from the top corner of a rat hole (top arc meets the free surface):
-    ``t_c(eta)`` from DOP853's dense output, and its inverse ``eta_c(t)`` by Newton-Raphson."""
+    ``t_c(eta)`` from DOP853's dense output (in ``u = ln(t - t_O)``), and its inverse
+    ``eta_c(t)`` by Newton-Raphson. If it leaves through the last arc before reaching the wall
+    (at ``eta_end < 1``), ``t_c`` is ``-inf`` beyond: every point there comes from the top."""
 
     def __init__(self, tracer):
         self.tracer = tracer
-        t_top = tracer.fam.pieces[0].t_hi
+        piece = tracer.fam.pieces[0]
+        ts = tracer.t_sing.get(0, piece.t_lo - (piece.t_hi - piece.t_lo))
+        self.ts = ts
 
         def fun(e, y):
-            vel, _, _ = tracer._rates(0, y, np.array([e]))
-            return 1.0 / vel
+            t = ts + np.exp(y)
+            vel, _, _ = tracer._rates(0, t, np.array([e]))
+            return 1.0 / (vel * (t - ts))
 
-        sol = solve_ivp(fun, (0.0, 1.0), np.array([t_top]), method="DOP853", rtol=tracer.rtol,
-                        atol=tracer.rtol * t_top, dense_output=True)
+        def bottom(e, y):   # the last arc reached
+            return y[0] - math.log(piece.t_lo - ts)
+        bottom.terminal, bottom.direction = True, -1
+        u_top = math.log(piece.t_hi - ts)
+        sol = solve_ivp(fun, (0.0, 1.0), np.array([u_top]), method="DOP853", rtol=tracer.rtol,
+                        atol=tracer.rtol * max(1.0, abs(u_top)), dense_output=True, events=bottom)
         if not sol.success:
             raise ValueError(f"the characteristic solver failed on the corner characteristic: {sol.message}")
-        self.t_of_eta = lambda eta: sol.sol(np.asarray(eta, dtype=float))[0]
-        self._e = np.linspace(0.0, 1.0, 257)
+        self.eta_end = float(sol.t[-1])
+        self._sol = sol.sol
+        self._e = np.linspace(0.0, self.eta_end, 257)
         self._t = self.t_of_eta(self._e)
 
+    def t_of_eta(self, eta):
+        """``t_c(eta)``; ``-inf`` beyond the point where it leaves through the last arc."""
+        eta = np.asarray(eta, dtype=float)
+        t = self.ts + np.exp(self._sol(np.minimum(eta, self.eta_end))[0])
+        return np.where(eta <= self.eta_end, t, -np.inf)
+
     def eta_of_t(self, t):
-        """``eta_c(t)`` (1 below the wall arrival ``t_c(1)``)."""
+        """``eta_c(t)`` (``eta_end`` below the corner characteristic's lowest label)."""
         t = np.asarray(t, dtype=float)
         e = np.interp(t, self._t[::-1], self._e[::-1])
         inside = t > self._t[-1]
         for _ in range(4):   # Newton: d t_c / d eta = a / b
             vel, _, _ = self.tracer._rates(0, t, np.clip(e, 1e-12, 1.0))
-            e = np.where(inside, np.clip(e - (self.t_of_eta(e) - t) * vel, 0.0, 1.0), 1.0)
+            e = np.where(inside, np.clip(e - (self.t_of_eta(e) - t) * vel, 0.0, self.eta_end),
+                         self.eta_end)
         return e
 
 
@@ -494,7 +517,7 @@ def regions(tracer, inner_sigma):
     t_o = float(np.hypot(*p.origin))   # wall label of the outlet edge O (on the wall), t = r
     tracer.t_sing[0] = t_o
     corner = Corner(tracer)
-    t_c1 = float(corner.t_of_eta(1.0))
+    t_c1 = float(corner.t_of_eta(1.0))   # -inf if it leaves through the last arc
     out = []
     if t_c1 > p.t_lo:
         out.append(Region(0, p.t_lo, t_c1, False, t_sing=t_o))

@@ -34,6 +34,7 @@ REFUSALS = re.compile("|".join([
     r"no arc with label",
     r"leaves a tensile effective stress",               # silo-hopper transition (psarc.vessel)
     r"last arc's wall length underflows",                # apex_cutoff below the float range
+    r"leaves no wall between the top arc and the last arc",  # rat hole: apex_cutoff -> 1
     r"underflow to 0 or overflow in double precision",   # lengths beyond ~1e+-100
     r"= T must be at most",                             # tensile parameter c / tan(phi) cap
     # geometric rules of the annular cases (insert, rat hole), each naming the rule

@@ -134,6 +134,10 @@ def test_errors():
         psarc.solve("rathole3d", **{**BASE, "state": "passive"})
     with pytest.raises(ValueError, match="last arc's wall length underflows"):
         psarc.solve("rathole3d", **{**BASE, "apex_cutoff": 1e-29})   # found by the property test
+    with pytest.raises(ValueError, match="leaves no wall between the top arc and the last arc"):
+        psarc.solve("rathole3d", **{**BASE, "apex_cutoff": 1.0 - 2e-16})
+    with pytest.raises(ValueError, match="alpha_deg"):
+        psarc.solve("rathole3d", **{**BASE, "alpha_deg": 5e-324, "rathole_half_angle_deg": 5e-324})
     with pytest.raises(ValueError, match="method must be one of"):
         psarc.solve("rathole3d", method="spectral", **BASE)
 

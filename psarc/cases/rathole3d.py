@@ -75,12 +75,19 @@ def build_scene(p):
     if psi_w < 0.0:
         raise ValueError(f"the rat-hole case needs concave-down arcs (alpha above beta_a); got alpha_deg="
                          f"{p['alpha_deg']} and beta={math.degrees(beta):.4g} deg ({state} state)")
+    if not (math.sin(alpha) > 0.0 and math.isfinite(p["outlet_half_width_m"] / math.sin(alpha))):
+        raise ValueError(f"the outlet's wall label outlet_half_width_m / sin(alpha) = "
+                         f"{p['outlet_half_width_m']} / sin({p['alpha_deg']!r} deg) would underflow to 0 or "
+                         "overflow in double precision: use a larger alpha_deg")
     r_top = p["height_m"] / math.cos(alpha)
     r_o = p["outlet_half_width_m"] / math.sin(alpha)
     if r_o >= r_top:
         raise ValueError(f"outlet_half_width_m must be below the top radius {r_top * math.sin(alpha):.6g} m; "
                          f"got {p['outlet_half_width_m']}")
     r_end = r_o + p["apex_cutoff"] * (r_top - r_o)
+    if not r_top - r_end > 1e-9 * r_top:
+        raise ValueError(f"apex_cutoff={p['apex_cutoff']!r} leaves no wall between the top arc and the last arc "
+                         f"({r_top - r_end:.3g} m of wall): use apex_cutoff below {1.0 - 1e-9 * r_top / (r_top - r_o):.10g}")
     if not r_end - r_o > 1e-12 * r_o:   # the similar arcs about the outlet edge shrink to nothing
         raise ValueError(f"the last arc's wall length underflows: apex_cutoff={p['apex_cutoff']!r} puts it "
                          f"within {r_end - r_o:.3g} m of the outlet edge (label {r_o:.6g} m); use apex_cutoff >= "
