@@ -128,8 +128,9 @@ def arc_grid(family: CentredFamily, r_top: float, r_end: float, n_arcs, spacing:
         areas = family.projected_area(np.asarray(r_arcs, dtype=float), eta_faces)
         volumes = family.cell_volume(np.asarray(r_lo, dtype=float), np.asarray(r_hi, dtype=float),
                                      eta_faces)
-        return bool(np.all(np.isfinite(areas)) and np.all(areas > 0.0)
-                    and np.all(np.isfinite(volumes)) and np.all(volumes > 0.0))
+        # normal numbers with headroom: a subnormal area (2D: ~ r) makes F / A overflow
+        return bool(np.all((areas > 1e-290) & (areas < 1e290))
+                    and np.all((volumes > 1e-290) & (volumes < 1e290)))
 
     size_message = (f"the cells between r = {r_top:.6g} m and r = {r_end:.6g} m have areas or "
                     f"volumes that underflow to 0 or overflow in double precision: use lengths, "

@@ -168,3 +168,11 @@ def test_rathole_extremes_accurate(label, params):
         res = solve_strict("rathole3d", method, **p)
         check_finite(res)
     assert res.meta["error_estimate"] < 1e-8
+
+
+def test_subnormal_apex_cutoff_is_refused():
+    # found by a longer property run: a 2D cell area ~ r is subnormal at apex_cutoff 2.2e-313
+    # and the march's division by it overflowed; now refused before the march
+    with pytest.raises(ValueError, match="underflow to 0 or overflow in double precision"):
+        psarc.solve("wedge2d", state="active", phi_deg=4.0, phi_w_deg=0.0, alpha_deg=1.0,
+                    height_m=1.0, apex_cutoff=2.2250738585e-313, n_cells=1)
