@@ -128,9 +128,10 @@ def arc_grid(family: CentredFamily, r_top: float, r_end: float, n_arcs, spacing:
         areas = family.projected_area(np.asarray(r_arcs, dtype=float), eta_faces)
         volumes = family.cell_volume(np.asarray(r_lo, dtype=float), np.asarray(r_hi, dtype=float),
                                      eta_faces)
-        # normal numbers with headroom: a subnormal area (2D: ~ r) makes F / A overflow
-        return bool(np.all((areas > 1e-290) & (areas < 1e290))
-                    and np.all((volumes > 1e-290) & (volumes < 1e290)))
+        # normal numbers: a subnormal area (2D: ~ r) makes F / A overflow
+        tiny, huge = np.finfo(float).tiny, np.finfo(float).max
+        return bool(np.all((areas > tiny) & (areas < huge))
+                    and np.all((volumes > tiny) & (volumes < huge)))
 
     size_message = (f"the cells between r = {r_top:.6g} m and r = {r_end:.6g} m have areas or "
                     f"volumes that underflow to 0 or overflow in double precision: use lengths, "
@@ -203,10 +204,11 @@ def build_centred_scene(case: str, p: dict, kind: str, axisymmetric: bool) -> Sc
                              f"height_m*tan(alpha) = {r_top_half:.6g} m; got {p['outlet_half_width_m']}")
         r_end = (p["outlet_half_width_m"] / math.sin(alpha) if p["outlet_half_width_m"] > 0
                  else p["apex_cutoff"] * r_top)
-        if not r_end > 0.0:  # apex_cutoff (or the outlet) so small that the last arc underflows
-            raise ValueError(f"the last arc's wall length underflows to 0 (apex_cutoff="
-                             f"{p['apex_cutoff']!r}, outlet_half_width_m={p['outlet_half_width_m']!r}): "
-                             f"use apex_cutoff >= 1e-300")
+        if not r_end >= 1e-100 * r_top:  # the apex stresses ~ r^(lambda - 1) leave double range
+            raise ValueError(f"the last arc's wall length underflows the supported range (apex_cutoff="
+                             f"{p['apex_cutoff']!r}, outlet_half_width_m={p['outlet_half_width_m']!r}): its "
+                             f"cells and apex stresses would underflow to 0 or overflow in double precision; "
+                             f"use apex_cutoff >= 1e-100 (of the top wall length; an outlet likewise)")
         spacing = p["spacing"]
     r = arc_grid(fam, r_top, r_end, p["n_arcs"], spacing, eta_faces, k)
     return Scene(case=case, family=fam, r=r, eta_faces=eta_faces, J=J, k_ratio=k, beta=beta, T=T,
