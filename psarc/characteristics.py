@@ -20,7 +20,8 @@ Why characteristics and not collocation across the arcs: the insert's apex zone 
 arcs through one wall point) has characteristics that converge and diverge inside the arc,
 and a rat hole's corner between the top arc and the free surface sends a jump of the stress
 (``sigma_top`` against ``T/k``) along one characteristic. Both defeat polynomial
-interpolation across the arc; a traced characteristic needs neither (docs/numerics.md).
+interpolation across the arc; a traced characteristic needs neither (docs/theory-insert.md
+I-11, docs/numerics.md).
 
 Ingredients:
 
@@ -30,10 +31,11 @@ Ingredients:
 * scipy's DOP853 (explicit Runge-Kutta of order 8, adaptive) on all characteristics of a
   piece at once, in a normalised variable ``tau in [0, 1]``; a piece end restarts it because
   the t-derivatives of the family jump there;
-* wall and inner-end stresses at Chebyshev points in ``t`` on each piece (and on each side of
-  the rat hole's corner characteristic), interpolated to the requested arcs.
-
-The field at the cell centres is traced point by point.
+* above an insert's apex, the plain cone's spectral solution (:class:`ConeTop`);
+* smooth regions (pieces, and the two sides of a rat hole's corner characteristic), halved
+  until their wall and inner-end stresses, traced at Chebyshev points in ``t`` (or in
+  ``ln(t - t_s)`` towards a similarity point) and interpolated, agree at two resolutions;
+* the field: traced on a tensor grid of points per region and interpolated to the cells.
 """
 from __future__ import annotations
 
