@@ -51,7 +51,8 @@ DEFAULT_NODES = 40   # Chebyshev points per smooth interval (checked against 60:
 SPLIT_TOL = 1e-8     # a region whose n-point wall interpolant misses its finer one by more is halved
 MAX_SPLITS = 6       # at most 6 halvings (1/64 of a region)
 FIELD_NODES = 32     # field: at most 32 x 32 points per region (its own estimate in the result)
-RTOL = 1e-9          # DOP853 relative tolerance along the characteristics (wall error 1e-10, measured)
+RTOL = 1e-9          # DOP853 relative tolerance along the characteristics
+ODE_ERROR_FACTOR = 2.0  # integration error <= 2 RTOL of the largest wall stress (measured 1.7)
 AXIS_ETA = 1e-7      # inner end of an axis piece (z = 0 is singular; sigma is even in z: O(eta^2))
 
 
@@ -577,7 +578,8 @@ def solve_characteristics(scene, n_nodes: int | None = None, inner_sigma=None, e
     -------
     dict with ``wall``, ``axis`` (inner end), ``sigma`` (field, or None), ``n_modes`` (points of
     the returned solution), ``error_estimate`` (largest difference of the wall and inner-end
-    stresses between the two resolutions, relative to the largest wall stress), ``field_error_estimate`` (the field
+    stresses between the two resolutions, relative to the largest wall stress, and at least
+    ``2 RTOL``, the integration error, which the two resolutions share), ``field_error_estimate`` (the field
     interpolant against characteristics traced midway between its nodes, on both diagonals of
     each region: where it errs most; relative to the largest wall stress), ``n_evals`` and
     ``n_regions`` (smooth regions after the adaptive halving).
@@ -643,6 +645,9 @@ def solve_characteristics(scene, n_nodes: int | None = None, inner_sigma=None, e
         coarse[cone.rows], axis_coarse[cone.rows] = ends[:, 0], ends[:, 1]
     scale = max(float(np.max(np.abs(wall))), 1e-300)
     err = float(max(np.max(np.abs(wall - coarse)), np.max(np.abs(axis - axis_coarse))) / scale)
+    # the two resolutions share the integrator's tolerance, so their difference misses its
+    # error: measured up to 1.7 rtol (docs/theory-insert.md I-11), hence a floor of 2 rtol
+    err = max(err, ODE_ERROR_FACTOR * tracer.rtol)
     n_regions = len(plan)
     sigma, field_err = None, None
     if field:
