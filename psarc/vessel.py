@@ -260,7 +260,7 @@ def _section_frames(scene: Scene, section: str, sigma, force, x_offset: float, a
 
 
 def _check_stable(scene: Scene, A, B, dr, name: str) -> float:
-    nu = max(float(np.max(courant_numbers(A[i], B[i], dr[i]))) for i in range(dr.size))
+    nu = float(np.max(courant_numbers(A[:-1], B, np.asarray(dr)[:, None])))   # all steps at once
     if nu > 1.0 + 1e-12:
         raise ValueError(f"n_arcs_{name}={dr.size} makes the explicit march of the {name} unstable "
                          f"(largest Courant number {nu:.3g} > 1); use n_arcs_{name} >= "
