@@ -20,6 +20,7 @@ field, and CRLF line ends.
 """
 from __future__ import annotations
 
+import functools
 import math
 import os
 import re
@@ -54,35 +55,39 @@ def print_using(fmt: str, *values) -> str:
     >>> print_using(COUNT_FORMAT, 7, 12)
     '       7      12'
     """
-    m = _FMT.match(fmt)
-    if m is None:
-        raise ValueError(f"unsupported PRINT USING format {fmt!r}: expected [literal]#..#[.#..#][^^^^]")
-    lit, n_int = m["lit"], len(m["int"])
-    n_dec = len(m["dec"]) if m["dec"] is not None else None
+    lit, n_int, n_dec, n_exp = _format_spec(fmt)
     out = []
     for v in values:
         v = float(v)
         if not math.isfinite(v):
             raise ValueError(f"PRINT USING of a non-finite number: {v!r}")
         v = v + 0.0  # -0.0 -> 0.0
-        if m["exp"]:
-            n_exp = len(m["exp"]) - 2  # exponent digits
+        if n_exp:
             digits = n_int - 1  # one position holds the sign
             if digits < 1:
                 raise ValueError(f"format {fmt!r} leaves no digit left of the point")
             mant_dec = (digits - 1) + (n_dec or 0)
             s = f"{abs(v):.{mant_dec}E}"
-            mant, e = s.split("E")
-            e = int(e)
             shift = digits - 1
-            if shift:
-                mant = mant.replace(".", "")
-                mant = mant[:digits] + ("." + mant[digits:] if n_dec is not None else "")
-                e -= shift
-            text = f"{mant}E{'+' if e >= 0 else '-'}{abs(e):0{n_exp}d}"
+            if not shift and (n_dec or 0) > 0:
+                # Python's E format is PRINT USING's when one digit is left of the point
+                text, e_len = s, len(s) - s.index("E") - 2
+                e_wide = e_len > n_exp
+                if e_len < n_exp:   # pad the exponent to n_exp digits
+                    i = s.index("E") + 2
+                    text = s[:i] + s[i:].rjust(n_exp, "0")
+            else:
+                mant, e = s.split("E")
+                e = int(e)
+                if shift:
+                    mant = mant.replace(".", "")
+                    mant = mant[:digits] + ("." + mant[digits:] if n_dec is not None else "")
+                    e -= shift
+                text = f"{mant}E{'+' if e >= 0 else '-'}{abs(e):0{n_exp}d}"
+                e_wide = len(str(abs(e))) > n_exp
             sign = "-" if v < 0 else " "
             piece = (sign if v < 0 else " " * (n_int - digits)) + text
-            if len(str(abs(e))) > n_exp:
+            if e_wide:
                 piece = "%" + sign.strip() + text
         else:
             q = n_dec or 0
@@ -95,6 +100,16 @@ def print_using(fmt: str, *values) -> str:
             piece = text.rjust(width) if len(text) <= width else "%" + text
         out.append(lit + piece)
     return "".join(out)
+
+
+@functools.lru_cache(maxsize=32)
+def _format_spec(fmt: str):
+    """``(literal, #s left of the point, #s right of it or None, exponent digits or 0)``."""
+    m = _FMT.match(fmt)
+    if m is None:
+        raise ValueError(f"unsupported PRINT USING format {fmt!r}: expected [literal]#..#[.#..#][^^^^]")
+    n_dec = len(m["dec"]) if m["dec"] is not None else None
+    return m["lit"], len(m["int"]), n_dec, (len(m["exp"]) - 2 if m["exp"] else 0)
 
 
 def parse_qb_number(token: str) -> float:
