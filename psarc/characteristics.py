@@ -108,12 +108,14 @@ class ArcTable:
                                     np.asarray(piece.direction, float), piece.t_hi))
 
     def __call__(self, j: int, t):
-        """``p, dp`` (each shape ``(4, n)``) of piece ``j`` at the labels ``t``."""
+        """``p, dp`` of piece ``j`` at the labels ``t``: two 4-tuples of arrays (or of scalars
+        where they are constant along the piece: ``dp`` on a line)."""
         tab = self.tables[j]
         t = np.asarray(t, dtype=float)
         if tab[0] == LINE:
             _, t0, p0, dp = tab
-            return p0[:, None] + dp[:, None] * (t - t0), np.repeat(dp[:, None], t.size, axis=1)
+            dt = t - t0
+            return tuple(p0[k] + dp[k] * dt for k in range(4)), tuple(float(x) for x in dp)
         _, W, q0, d, t_hi = tab
         s, n_w = self.family.s, self.n_w
         l = t_hi - t
@@ -128,9 +130,7 @@ class ArcTable:
         ux_t = -d[1] / R - Dx * R_t / (R * R)
         tha = np.arctan2(uz, s * ux)
         tha_t = s * (ux * uz_t - uz * ux_t)
-        p = np.stack([W[0] - R * n_w[0], W[1] - R * n_w[1], R, tha])
-        dp = np.stack([-R_t * n_w[0], -R_t * n_w[1], R_t, tha_t])
-        return p, dp
+        return (W[0] - R * n_w[0], W[1] - R * n_w[1], R, tha), (-R_t * n_w[0], -R_t * n_w[1], R_t, tha_t)
 
 
 def rates(p, dp, eta, s: int, theta_w: float, k_ratio: float, gamma: float, line: bool = False):
@@ -144,7 +144,7 @@ def rates(p, dp, eta, s: int, theta_w: float, k_ratio: float, gamma: float, line
     ``h = cos(theta) x_t + s sin(theta) z_t``, ``m = cos(theta) z_t - s sin(theta) x_t``;
     ``b_eta`` differentiated analytically (``theta_eta = Dtheta``, ``(theta_t)_eta = -theta_a'``;
     checked against differences of the family's own flux coefficient in the tests).
-    ``p, dp``: arc parameters of shape ``(4, n)``; ``line``: a line piece, ``theta_a' = 0``
+    ``p, dp``: arc parameters, 4-tuples of arrays or scalars (:class:`ArcTable`); ``line``: a line piece, ``theta_a' = 0``
     (the same formulas with the vanishing terms left out, for speed).
     """
     if line:

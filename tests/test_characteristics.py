@@ -49,7 +49,7 @@ def test_arc_table_reproduces_the_family():
     fam, tab = sc.family, C.ArcTable(sc.family)
     for j, p in enumerate(fam.pieces):
         t = np.linspace(p.t_lo, p.t_hi, 9)[1:-1]
-        P, D = tab(j, t)
+        P, D = (np.stack([np.broadcast_to(v, t.shape) for v in x]) for x in tab(j, t))
         ref_p, ref_d = fam.arcs(t)
         np.testing.assert_allclose(P.T, ref_p, rtol=0, atol=1e-12)
         np.testing.assert_allclose(D.T, ref_d, rtol=0, atol=1e-11)
