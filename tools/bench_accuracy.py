@@ -512,7 +512,7 @@ def write_report(path: Path, png: Path, bench, limits, sweeps, apex, extremes, a
     add("## 1. Method of measurement\n")
     add("- Inputs: each case's default parameters (`psarc.CASES[case].PARAMS`; silos `phi=30`, "
         "`phi_w=20` deg, `b=1` m, `H=10` m; hoppers `alpha=20` deg, `H=3` m, to `r/r_top = 1e-3`; "
-        "passive state).")
+        "passive state; rathole3d: active, its only state, cohesion 1 kPa, hole half-angle 5 deg).")
     add("- Error: `max over arcs |s - s_ref| / max |s_ref|` for the wall normal stress `sigma_w` "
         "and the centre-line radial stress `sigma_R(axis)`, where `s_ref` is the spectral solver "
         f"on the same arcs with {REF_MODES} requested modes (it returns the {REF_MODES + REF_MODES // 2}-mode "
@@ -550,6 +550,20 @@ def write_report(path: Path, png: Path, bench, limits, sweeps, apex, extremes, a
         "until round-off (~1e-14): the solution is analytic across the arc (the even extension "
         "about the axis is smooth, the top condition is uniform, and both ends of an arc are "
         "outflow or characteristic boundaries, so no boundary layer forms).\n")
+    add("The annular cases (insert3d, rathole3d) are solved by the method of characteristics "
+        "(`psarc.characteristics`), whose setting is the number of Chebyshev points per smooth "
+        "region, with regions halved until two resolutions agree to 1e-8: its 'spectral rate' "
+        "is not a rate (the error is at the target for every setting; fewer points only cost "
+        "more halvings, hence time). Its reference is the same solver at 40/60 points and "
+        "shares its integrator tolerance (`rtol = 1e-9`), so errors in section 2 below ~2e-9 "
+        "are not resolved; the estimate has that floor (2 rtol; the error against `rtol = "
+        "1e-12` is measured up to 1.7e-9). Independent checks (tests/test_characteristics.py): "
+        "above the insert apex it equals cone3d's spectral solution to 1e-8, and the explicit "
+        "march converges to it (mean wall error halving per doubling). The rat hole's explicit "
+        "order in the largest error is low (0.2) because its wall stress jumps where the "
+        "characteristic from the corner of the top arc and the free surface arrives: a first-"
+        "order upwind march smears a jump, and converges to it at order 1/2 in the mean "
+        "(docs/theory-insert.md I-11).\n")
     add("**Why the estimate used to stall near 1e-8.** Before this study the spectral solver "
         "applied one matrix exponential of the forced (augmented) system from the top to every "
         "arc; its estimate was ~1e-8 at 24/36 modes and did not fall with more modes. The cause "
