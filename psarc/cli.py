@@ -840,7 +840,8 @@ def _input_options(p, prompt: bool = False) -> None:
                        help="do not prompt: library defaults for every input not given")
     p.add_argument("--method", choices=("explicit", "accurate"), default=None,
                    help="explicit: the reference march shared with QBasic and the spreadsheets "
-                        "(default); accurate: the spectral solver")
+                        "(default); accurate: the high-accuracy solver (spectral; the method of "
+                        "characteristics for insert3d and rathole3d) with an error estimate")
     _add_param_options(p)
 
 
