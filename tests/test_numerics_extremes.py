@@ -176,3 +176,20 @@ def test_subnormal_apex_cutoff_is_refused():
     with pytest.raises(ValueError, match="underflow to 0 or overflow in double precision"):
         psarc.solve("wedge2d", state="active", phi_deg=4.0, phi_w_deg=0.0, alpha_deg=1.0,
                     height_m=1.0, apex_cutoff=2.2250738585e-313, n_cells=1)
+
+
+@pytest.mark.parametrize("state", ["passive", "active"])
+@pytest.mark.parametrize("label,params", [
+    ("phi_w = 0", dict(phi_w_deg=0.0)),
+    ("surcharge 1e9 Pa", dict(surcharge_Pa=1e9)),
+    ("cohesion 1e7 Pa", dict(cohesion_Pa=1e7)),
+    ("alpha = 58 deg", dict(alpha_deg=58.0)),
+])
+def test_insert_extremes_accurate(label, params, state):
+    """Insert on extreme inputs, both states: both solvers finite, the characteristics'
+    estimate at the issue 8 target (measured 6e-15 to 9e-12; at alpha 58 deg the plain-cone
+    part needs more modes, raised automatically, docs/theory-insert.md I-11)."""
+    for method in ("explicit", "accurate"):
+        res = solve_strict("insert3d", method, state=state, **params)
+        check_finite(res)
+    assert res.meta["error_estimate"] < 1e-8
