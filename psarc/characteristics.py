@@ -581,7 +581,8 @@ def solve_characteristics(scene, n_nodes: int | None = None, inner_sigma=None, e
     stresses between the two resolutions, relative to the largest wall stress, and at least
     ``2 RTOL``, the integration error, which the two resolutions share), ``field_error_estimate`` (the field
     interpolant against characteristics traced midway between its nodes, on both diagonals of
-    each region: where it errs most; relative to the largest wall stress), ``n_evals`` and
+    each region, within the range of ``eta_out``: where it errs most; relative to the largest
+    wall stress), ``n_evals`` and
     ``n_regions`` (smooth regions after the adaptive halving).
     """
     n1 = DEFAULT_NODES if n_nodes is None else int(n_nodes)
@@ -589,6 +590,7 @@ def solve_characteristics(scene, n_nodes: int | None = None, inner_sigma=None, e
         raise ValueError(f"n_modes must be at least 4, got {n1}")
     n2 = n1 + max(4, n1 // 2)
     nf = min(n1, FIELD_NODES) if n_field is None else n_field
+    eta_out = scene.eta_centres if eta_out is None else np.asarray(eta_out, dtype=float)
     tracer = Tracer(scene)
     regs = regions(tracer, inner_sigma)
     if inner_sigma is None and _is_axis(scene.family.pieces[0]) and len(scene.family.pieces) > 1:
@@ -596,7 +598,8 @@ def solve_characteristics(scene, n_nodes: int | None = None, inner_sigma=None, e
         regs = [r for r in regs if r.j > 0]
     plan, pending, scale = [], regs, None
     for depth in range(MAX_SPLITS + 1):
-        entries = _trace_regions(tracer, pending, n1, n2, nf if field else 0, inner_sigma)
+        entries = _trace_regions(tracer, pending, n1, n2, nf if field else 0, inner_sigma,
+                                 (float(np.min(eta_out)), float(np.max(eta_out))))
         if scale is None:
             scale = max([float(np.max(np.abs(e["wall2"][2]))) for e in entries if "wall2" in e] + [1e-300])
         pending = []
@@ -651,7 +654,6 @@ def solve_characteristics(scene, n_nodes: int | None = None, inner_sigma=None, e
     n_regions = len(plan)
     sigma, field_err = None, None
     if field:
-        eta_out = scene.eta_centres if eta_out is None else np.asarray(eta_out, dtype=float)
         T, E = np.meshgrid(labels, eta_out, indexing="ij")
         tt, ee = T.ravel(), E.ravel()
         chunk = 100_000   # bounded memory: the interpolation matrices are (points x nodes)
@@ -660,7 +662,7 @@ def solve_characteristics(scene, n_nodes: int | None = None, inner_sigma=None, e
         if cone is not None:
             sigma[cone.rows] = cone.at_rows(eta_out)
         # the interpolant against characteristics traced midway between its nodes
-        field_err = max(_probe_error(e) for e in plan) / scale
+        field_err = max(max(_probe_error(e) for e in plan) / scale, ODE_ERROR_FACTOR * tracer.rtol)
     return {"wall": wall, "axis": axis, "sigma": sigma, "n_modes": n2, "error_estimate": err,
             "field_error_estimate": field_err, "n_evals": tracer.n_evals, "n_regions": n_regions}
 
@@ -674,10 +676,10 @@ def _probe_error(entry):
     if "probe" not in entry:
         return 0.0
     tp, ep, vals = entry["probe"]
-    return float(np.max(np.abs(field_values([entry], tp, ep) - vals)))
+    return float(np.max(np.abs(field_values([entry], tp, ep) - vals), initial=0.0))
 
 
-def _trace_regions(tracer, regs, n1, n2, nf, inner_sigma):
+def _trace_regions(tracer, regs, n1, n2, nf, inner_sigma, eta_range=(0.0, 1.0)):
     """Trace, in one batch, the wall nodes (``n1`` and ``n2`` Chebyshev points), the inner-end
     nodes (``n2``) and the field nodes (``nf`` x ``nf``, none if 0) of the regions; returns one
     entry per region with the interpolation data and the traced values."""
@@ -705,6 +707,8 @@ def _trace_regions(tracer, regs, n1, n2, nf, inner_sigma):
             sm = sm[np.round(np.linspace(0, sm.size - 1, tm.size)).astype(int)]
             tp, sp = np.concatenate([tm, tm]), np.concatenate([sm, sm[::-1]])
             ep = reg.eta_lo(tp) + sp * (reg.eta_hi(tp) - reg.eta_lo(tp))
+            keep = (ep >= eta_range[0]) & (ep <= eta_range[1])   # where the field is wanted
+            tp, ep = tp[keep], ep[keep]
             entry["probe"] = (tp, ep, nodes.add(tp, ep, reg.from_top))
         entries.append(entry)
     nodes.trace(tracer, inner_sigma)
