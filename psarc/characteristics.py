@@ -419,6 +419,8 @@ class Corner:
     def t_of_eta(self, eta):
         """``t_c(eta)``; ``-inf`` beyond the point where it leaves through the last arc."""
         eta = np.asarray(eta, dtype=float)
+        if eta.size == 0:   # scipy's dense output refuses an empty array
+            return np.empty(eta.shape)
         t = self.ts + np.exp(self._sol(np.minimum(eta, self.eta_end))[0])
         return np.where(eta <= self.eta_end, t, -np.inf)
 
