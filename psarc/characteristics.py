@@ -460,9 +460,14 @@ class Region:
         """``n`` Chebyshev points (second kind) of the interval in :meth:`var`: labels, their
         variable values and barycentric weights."""
         x, w = lobatto(n, float(self.var(self.lo)), float(self.var(self.hi)))
-        t = x if self.t_sing is None else self.t_sing + np.exp(x)
+        t = self.label(x)
         t[0], t[-1] = self.lo, self.hi
         return t, x, w
+
+    def label(self, x):
+        """The label of the variable value ``x`` (inverse of :meth:`var`)."""
+        x = np.asarray(x, dtype=float)
+        return x if self.t_sing is None else self.t_sing + np.exp(x)
 
     def split(self):
         """The two halves (in :meth:`var`)."""
@@ -669,10 +674,6 @@ def solve_characteristics(scene, n_nodes: int | None = None, inner_sigma=None, e
             "field_error_estimate": field_err, "n_evals": tracer.n_evals, "n_regions": n_regions}
 
 
-def _labels(reg, x):
-    return x if reg.t_sing is None else reg.t_sing + np.exp(x)
-
-
 def _probe_error(entry):
     """Largest difference between the field interpolant and the traced probes of a region. [Pa]"""
     if "probe" not in entry:
@@ -704,7 +705,7 @@ def _trace_regions(tracer, regs, n1, n2, nf, inner_sigma, eta_range=(0.0, 1.0)):
             E = lo_e[:, None] + xi[None, :] * (hi_e - lo_e)[:, None]
             entry["field"] = (x, w, xi, wi, nodes.add(np.repeat(t, ne), E.ravel(), reg.from_top))
             # probes midway between nodes (where interpolation errs most), on both diagonals
-            tm = _labels(reg, 0.5 * (x[1:] + x[:-1]))
+            tm = reg.label(0.5 * (x[1:] + x[:-1]))
             sm = 0.5 * (xi[1:] + xi[:-1])
             sm = sm[np.round(np.linspace(0, sm.size - 1, tm.size)).astype(int)]
             tp, sp = np.concatenate([tm, tm]), np.concatenate([sm, sm[::-1]])
