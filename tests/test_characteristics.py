@@ -43,6 +43,18 @@ def test_rates_match_the_conservation_law(case, params):
         np.testing.assert_allclose(Q, q / a, rtol=1e-12, atol=1e-12 * np.abs(Q).max())
 
 
+def test_line_rates_equal_the_general_rates():
+    # the line-piece specialisation leaves out terms that vanish with theta_a' = 0: same values
+    sc = psarc.build_scene("insert3d", **INSERT)
+    tr = C.Tracer(sc)
+    for j in (0, 2):   # axis and insert: line pieces
+        p = sc.family.pieces[j]
+        t, eta = np.linspace(p.t_lo, p.t_hi, 25), np.linspace(0.01, 1.0, 25)
+        P, D = tr.table(j, t)
+        for a, b in zip(C.rates(P, D, eta, *tr.args), C.rates(P, D, eta, *tr.args, line=True)):
+            np.testing.assert_allclose(b, a, rtol=1e-13, atol=1e-13 * np.max(np.abs(a)))
+
+
 def test_arc_table_reproduces_the_family():
     # closed forms: affine on the line pieces, the pencil's circle through W and Q: round-off
     sc = psarc.build_scene("insert3d", **INSERT)
