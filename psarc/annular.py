@@ -598,7 +598,7 @@ def insert_family(alpha, theta_w, apex_height_m, insert_alpha, base_radius_m, th
                          "insert_half_angle + beta_insert below 90 deg, and above beta_insert when active)")
     q_a = (0.0, apex_height_m)
     d = (math.sin(insert_alpha), -math.cos(insert_alpha))
-    if not math.isfinite(base_radius_m / max(math.sin(insert_alpha), 1e-300)) or d[0] == 0.0:
+    if not (d[0] > 0.0 and math.isfinite(base_radius_m / d[0])):   # d[0] = sin(half-angle)
         raise ValueError(f"the insert slant length base_radius / sin(half-angle) would underflow to 0 or "
                          f"overflow in double precision (half-angle {math.degrees(insert_alpha)!r} deg): use "
                          "a larger insert_half_angle_deg")
