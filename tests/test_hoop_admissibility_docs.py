@@ -26,6 +26,7 @@ def test_top_arc_hoop_stress_is_rho_g_z_times_the_arc_slope(case, state):
     assert (hoop[1:] < 0.0).all() == (down > 0.0)
 
 
+@pytest.mark.slow  # the tool solves grids of up to 320 cells (about 5 s)
 def test_generated_section_is_up_to_date():
     path = pathlib.Path(__file__).resolve().parents[1] / "tools" / "hoop_admissibility_report.py"
     spec = importlib.util.spec_from_file_location("hoop_admissibility_report", path)

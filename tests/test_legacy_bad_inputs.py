@@ -55,7 +55,14 @@ def test_bad_inputs_cover_the_cases_of_the_issue():
         assert (BAD / f"{n}.console.txt").read_bytes().count(b"\n") <= 1, n
 
 
-@pytest.mark.parametrize("name", METAS)
+#: rathole3d_huge_arrays marches the 120 arcs of its automatic grid in Python before its size
+#: check, as the program does (about 16 s under tracemalloc): with ``-m slow``; silo2d_huge_arrays
+#: keeps the refusal of a grid too large for memory in the default run.
+PORT_STOPS = [pytest.param(n, marks=pytest.mark.slow) if n == "rathole3d_huge_arrays" else n
+              for n in METAS]
+
+
+@pytest.mark.parametrize("name", PORT_STOPS)
 def test_port_stops_as_the_real_program(name, tmp_path, monkeypatch, capsys):
     meta = read_meta(BAD / f"{name}.meta")
     case = meta["bas"][: -len(".bas")]
@@ -96,6 +103,7 @@ def test_port_stops_as_the_real_program(name, tmp_path, monkeypatch, capsys):
         assert hashlib.sha256(written.read_bytes()).hexdigest() == expected
 
 
+@pytest.mark.slow  # subprocess
 def test_module_entry_point_gives_the_exit_status(tmp_path):
     """``python -m psarc.legacy``: the status reaches the shell; the output goes to the folder
     it was started from (or the second argument)."""
@@ -129,6 +137,7 @@ def test_module_entry_point_gives_the_exit_status(tmp_path):
     assert proc.returncode == 64 and b"usage" in proc.stderr
 
 
+@pytest.mark.slow  # subprocess
 def test_console_answers_at_an_early_end():
     """Piped to the console, the real program waits for ever at an early end (stdin_rc in the
     .meta); the port reports it as the answers file case, after printing the prompts."""

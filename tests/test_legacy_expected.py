@@ -91,7 +91,12 @@ def test_meta_matches_the_current_files(name):
     assert "/work/" not in meta_path.read_text(encoding="ascii")  # no machine path
 
 
-@pytest.mark.parametrize("name", NAMES)
+#: The small-grid regression case of every program in the default run; the built-in examples
+#: (full-size grids, about a second each in the line-for-line port) with ``-m slow``.
+PORT_RUNS = [n if "_small_" in n else pytest.param(n, marks=pytest.mark.slow) for n in NAMES]
+
+
+@pytest.mark.parametrize("name", PORT_RUNS)
 def test_port_reproduces_qb64_output_byte_for_byte(name, tmp_path):
     case = name.split("_")[0]
     theirs = expected_bytes(name)

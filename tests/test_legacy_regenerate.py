@@ -15,6 +15,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 
 FAKE = """#!/bin/sh
@@ -26,6 +28,7 @@ chmod +x "$7"
 """
 
 
+@pytest.mark.slow  # subprocess (tools/qb64_expected.py and the port it runs)
 def test_tool_writes_the_committed_bytes_and_meta(tmp_path):
     legacy = tmp_path / "legacy_qb64"
     shutil.copytree(ROOT / "legacy_qb64", legacy, ignore=shutil.ignore_patterns("*.out.xz"))

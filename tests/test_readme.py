@@ -44,16 +44,35 @@ def snippets() -> list[str]:
     return re.findall(r"```python\n(.*?)```", README, flags=re.S)
 
 
-def test_readme_python_snippets_run(tmp_path, monkeypatch):
-    monkeypatch.chdir(tmp_path)
+def run_snippets() -> dict:
+    """Run the README's Python snippets (but the design study) in one namespace."""
     code = [c for c in snippets() if "psarc.sweep(" not in c]
     assert len(code) >= 2 and all(c.lstrip().startswith("import psarc") for c in code)
     namespace: dict = {}
     for c in code:
         exec(compile(c, "README.md", "exec"), namespace)   # noqa: S102
     assert namespace["acc"].meta["error_estimate"] < 1e-6
-    assert (tmp_path / "wedge2d_result.xlsx").stat().st_size > 0
     assert namespace["ins"].tables["insert"].shape[0] > 0
+    return namespace
+
+
+def test_readme_python_snippets_run_to_the_workbook_call(tmp_path, monkeypatch):
+    """The snippets as written, the workbook of the default wedge2d grid (about 230,000 cells,
+    seconds to write) taken as its call: the result it is given and the path."""
+    import psarc
+
+    monkeypatch.chdir(tmp_path)
+    calls = []
+    monkeypatch.setattr(psarc.spreadsheets, "to_workbook", lambda *a, **k: calls.append((a, k)))
+    namespace = run_snippets()
+    assert calls == [((namespace["res"], "wedge2d_result.xlsx"), {})]
+
+
+@pytest.mark.slow  # writes the workbook of the default wedge2d grid
+def test_readme_python_snippets_run(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    run_snippets()
+    assert (tmp_path / "wedge2d_result.xlsx").stat().st_size > 0
 
 
 @pytest.mark.slow  # the design study of the README (15 accurate cone3d designs, 2 processes)
@@ -65,6 +84,7 @@ def test_readme_design_study_runs(tmp_path, monkeypatch):
     assert len(namespace["study"]) == 15
 
 
+@pytest.mark.slow  # subprocess: a fresh interpreter, so nothing is imported yet
 def test_old_paths_of_the_readme_after_a_plain_import(tmp_path):
     import subprocess
     import sys

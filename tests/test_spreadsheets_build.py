@@ -43,7 +43,13 @@ def cells(wb) -> dict:
     return out
 
 
-@pytest.mark.parametrize("case", CASES)
+#: One centred and one annular layout in the default run, every case with ``-m slow`` (a
+#: workbook's generation takes about a second).
+COMMITTED = [c if c in ("silo2d", "rathole3d") else pytest.param(c, marks=pytest.mark.slow)
+             for c in CASES]
+
+
+@pytest.mark.parametrize("case", COMMITTED)
 def test_committed_workbook_is_what_the_generator_produces(case):
     fresh_bytes = workbook_bytes(formula_workbook(case, accuracy=True))
     committed = load_workbook(SHEETS_DIR / f"{case}.xlsx")
@@ -127,8 +133,8 @@ def test_inputs_sheet_has_prompt_order_units_and_defined_names(case):
 def test_build_tool_check_and_errors(tmp_path, capsys):
     tool = _tool("build_spreadsheets")
     # every committed workbook is checked by test_committed_workbook_is_what_the_generator_produces;
-    # the tool's own --check on two of them (one centred, one annular) keeps this test short
-    assert tool.main(["--check", "silo2d", "rathole3d"]) == 0
+    # the tool's own --check on one of them keeps this test short
+    assert tool.main(["--check", "silo2d"]) == 0
     out = tmp_path / "ss"
     assert tool.main(["--out", str(out), "silo2d"]) == 0
     assert tool.main(["--out", str(out), "--check", "silo2d"]) == 0
