@@ -122,28 +122,12 @@ def arc_grid(family: CentredFamily, r_top: float, r_end: float, n_arcs, spacing:
         check_cost(n, eta_faces.size - 1, what=what, detail=f" ({spacing} spacing)",
                    advice=f"use {advice}, or a given n_arcs with method='accurate' (no step limit)")
 
-    # Cell areas and volumes must be representable in double precision: lengths (or an apex
-    # cutoff) far outside about 1e-100 to 1e100 m would underflow them to 0 or overflow them.
-    def representable(r_arcs, r_lo, r_hi):
-        """Whether the cell areas and volumes at these labels [m] are normal doubles."""
-        areas = family.projected_area(np.asarray(r_arcs, dtype=float), eta_faces)
-        volumes = family.cell_volume(np.asarray(r_lo, dtype=float), np.asarray(r_hi, dtype=float),
-                                     eta_faces)
-        # normal numbers: a subnormal area (2D: ~ r) makes F / A overflow
-        tiny, huge = np.finfo(float).tiny, np.finfo(float).max
-        return bool(np.all((areas > tiny) & (areas < huge))
-                    and np.all((volumes > tiny) & (volumes < huge)))
-
-    size_message = (f"the cells between r = {r_top:.6g} m and r = {r_end:.6g} m have areas or "
-                    f"volumes that underflow to 0 or overflow in double precision: use lengths, "
-                    f"apex_cutoff and outlet_half_width_m within about 1e-100 to 1e100 (m, or of "
-                    f"the top wall length)")
     probe = [r_top, 1.0] + ([r_end] if r_end > 0.0 else [])
+    check_normal_cells(family, eta_faces, probe, [0.5 * (r_top + r_end)], [r_top], r_top, r_end)
     with np.errstate(all="ignore"):
-        c = (_unit_courant(family, eta_faces, k_ratio)
-             if representable(probe, [0.5 * (r_top + r_end)], [r_top]) else math.nan)
+        c = _unit_courant(family, eta_faces, k_ratio)
     if not math.isfinite(c):
-        raise ValueError(size_message)
+        raise _abnormal_cells(family, r_top, r_end)
     if family.kind == SILO or spacing == "uniform":
         if family.kind == SILO:
             need = (r_top - r_end) * c / COURANT_TARGET
@@ -171,10 +155,54 @@ def arc_grid(family: CentredFamily, r_top: float, r_end: float, n_arcs, spacing:
         check_size(n)
         r = r_top * ratio_total ** (np.arange(n + 1) / n)
         r[-1] = r_end
-    with np.errstate(all="ignore"):
-        if not representable(r[[0, -1]], r[[1, -1]], r[[0, -2]]):
-            raise ValueError(size_message)
+    check_normal_cells(family, eta_faces, r[[0, -1]], r[[1, -1]], r[[0, -2]], r_top, r_end)
     return r
+
+
+def check_normal_cells(family: CentredFamily, eta_faces, labels, r_lo, r_hi, r_top: float,
+                       r_end: float) -> None:
+    """The rule of normal cells: every cell area and volume of a grid is a normal double.
+
+    A subnormal area (2D: ~ r) makes the march's ``F / A`` overflow. With the lengths inside
+    their physical bounds (:data:`psarc.params.MIN_LENGTH`, :data:`psarc.params.MAX_LENGTH`)
+    nothing overflows; a cell underflows only towards an apex cut off at a tiny fraction of the
+    wall (3D volumes ~ r^3) or in a hopper of a vanishing wall angle ``theta_w`` (a hopper
+    angle near 0 with a smooth wall).
+
+    Parameters
+    ----------
+    family : psarc.geometry.CentredFamily
+        The arc family.
+    eta_faces : ndarray
+        Cell faces across the arc, 0 to 1. [-]
+    labels : array_like
+        Arcs whose cell areas are checked. [m]
+    r_lo, r_hi : array_like
+        Lower and upper labels of the slices whose cell volumes are checked. [m]
+    r_top, r_end : float
+        Labels of the grid's first and last arc, named in the message. [m]
+
+    Raises
+    ------
+    ValueError
+        Naming the rule, the labels and the wall angle, with the inputs to change.
+    """
+    with np.errstate(all="ignore"):
+        areas = family.projected_area(np.asarray(labels, dtype=float), eta_faces)
+        volumes = family.cell_volume(np.asarray(r_lo, dtype=float),
+                                     np.asarray(r_hi, dtype=float), eta_faces)
+    tiny, huge = np.finfo(float).tiny, np.finfo(float).max
+    if not (np.all((areas > tiny) & (areas < huge))
+            and np.all((volumes > tiny) & (volumes < huge))):
+        raise _abnormal_cells(family, r_top, r_end)
+
+
+def _abnormal_cells(family: CentredFamily, r_top: float, r_end: float) -> ValueError:
+    """The refusal of :func:`check_normal_cells`."""
+    return ValueError(
+        f"cell areas and volumes must be normal doubles (from {np.finfo(float).tiny:.3g}): the "
+        f"cells between r = {r_top:.6g} m and r = {r_end:.6g} m (wall angle theta_w = "
+        f"{math.degrees(family.theta_w):.3g} deg) underflow; use a larger apex_cutoff or alpha_deg")
 
 
 def unit_courant(family, r, eta_faces, k_ratio):

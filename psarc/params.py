@@ -38,6 +38,10 @@ class Param:
     #: ``bound_reason``): it keeps every product of the inputs far from float overflow.
     bound: float | None = None
     bound_reason: str = ""
+    #: A physical lower bound inside the range (refused with ``bound_reason``); with
+    #: ``zero_allowed`` the value 0 (meaning "none", e.g. no outlet) is accepted below it.
+    bound_lo: float | None = None
+    zero_allowed: bool = False
 
     def range_text(self) -> str:
         """The allowed range as text: ``[lo, hi)`` (open ends in parentheses) or the choices."""
@@ -112,6 +116,11 @@ class Param:
         if self.bound is not None and value > self.bound:
             raise ValueError(f"{self.name} must be at most {self.bound:g} [{self.unit}] (physical "
                              f"bound: {self.bound_reason}), got {_short(value)}")
+        if (self.bound_lo is not None and value < self.bound_lo
+                and not (self.zero_allowed and value == 0.0)):
+            least = "0 or at least" if self.zero_allowed else "at least"
+            raise ValueError(f"{self.name} must be {least} {self.bound_lo:g} [{self.unit}] "
+                             f"(physical bound: {self.bound_reason}), got {_short(value)}")
         return value
 
 
@@ -133,6 +142,15 @@ MAX_STRESS = 1e12      # [Pa]
 #: beyond every solid and keeps k = J^(+-1) products representable.
 MAX_J = 1e12
 STRESS_REASON = "a hundred times the strength of steel; stresses must stay representable"
+#: Physical bounds of every length (heights, half-widths, radii, the outlet, the insert, the rat
+#: hole; docs/robustness.md): from a 1 mm laboratory model (an outlet of a few particles of a
+#: fine powder) to a 1 km structure (the tallest silos are about 100 m). Inside them every cell
+#: area and volume of a grid within the size caps of psarc.grid is a normal double.
+MIN_LENGTH = 1e-3      # [m]
+MAX_LENGTH = 1e3       # [m]
+LENGTH_REASON = "from a 1 mm laboratory model to a 1 km structure"
+#: The bounds of a length, as Param fields.
+LENGTH = dict(bound_lo=MIN_LENGTH, bound=MAX_LENGTH, bound_reason=LENGTH_REASON)
 
 
 #: Every parameter of the case studies, declared once. A case takes its parameters from here
@@ -157,14 +175,15 @@ PARAMETERS = {p.name: p for p in (
           bound=MAX_GRAVITY, bound_reason="geotechnical centrifuges reach about 1,000 g"),
     # geometry (docs/theory.md section 3, docs/theory-3d.md section 4, docs/theory-insert.md)
     Param("half_width_m", "m", "silo half-width (2D) or radius (3D) b", 1.0, 0.0, None,
-          lo_open=True),
+          lo_open=True, **LENGTH),
     Param("height_m", "m", "height of the top of the wall above the apex", 3.0, 0.0, None,
-          lo_open=True),
+          lo_open=True, **LENGTH),
     Param("silo_height_m", "m", "height of the silo wall above the transition", 5.0, 0.0, None,
-          lo_open=True),
+          lo_open=True, **LENGTH),
     Param("alpha_deg", "deg", "hopper half-angle from the vertical", 20.0, 0.0, 90.0, True, True),
     Param("outlet_half_width_m", "m",
-          "outlet half-width (2D) or radius (3D); 0: march towards the apex", 0.0, 0.0, None),
+          "outlet half-width (2D) or radius (3D); 0: march towards the apex", 0.0, 0.0, None,
+          zero_allowed=True, **LENGTH),
     Param("apex_cutoff", "-", "with no outlet: stop at this fraction of the top wall length",
           1e-3, 0.0, 1.0, True, True),
     Param("spacing", "-", "arc spacing: geometric (steps proportional to r) or uniform",
@@ -177,15 +196,15 @@ PARAMETERS = {p.name: p for p in (
     Param("insert_half_angle_deg", "deg", "insert (apex-up cone) half-angle from the vertical",
           30.0, 0.0, 90.0, True, True),
     Param("insert_apex_height_m", "m", "height of the insert apex above the hopper apex", 1.5,
-          0.0, None, lo_open=True),
+          0.0, None, lo_open=True, **LENGTH),
     Param("insert_base_radius_m", "m", "radius of the insert base", 0.3, 0.0, None,
-          lo_open=True),
+          lo_open=True, **LENGTH),
     Param("rathole_half_angle_deg", "deg",
           "rat-hole half-angle from the vertical (or give the top diameter)", None, 0.0, 90.0,
           True, True, optional=True),
     Param("rathole_top_diameter_m", "m",
           "rat-hole diameter at the top of the wall (or give the half-angle)", None, 0.0, None,
-          lo_open=True, optional=True),
+          lo_open=True, optional=True, **LENGTH),
     # grid (docs/theory.md section 5.6)
     Param("n_cells", "-", "cells across each arc (crown to wall)", 40, 1, 5000, kind="int"),
     Param("n_arcs", "-", "march steps (default: chosen for Courant number 0.9)", None, 1, 10**6,

@@ -90,6 +90,11 @@ def test_n_modes_validated_for_both_methods(value, match, method):
     (dict(surcharge_Pa=1e15), r"surcharge_Pa must be at most 1e\+12 \[Pa\]"),
     (dict(cohesion_Pa=1e13), r"cohesion_Pa must be at most 1e\+12 \[Pa\]"),
     (dict(J=1e300), r"J must be at most 1e\+12"),
+    (dict(height_m=1e200), r"height_m must be at most 1000 \[m\] \(physical bound: from a 1 mm "
+                           r"laboratory model to a 1 km structure\), got 1e\+200"),
+    (dict(half_width_m=1e-200), r"half_width_m must be at least 0.001 \[m\] \(physical bound"),
+    (dict(spacing="uniform", outlet_half_width_m=5e-324),
+     r"outlet_half_width_m must be 0 or at least 0.001 \[m\] \(physical bound.*got 5e-324"),
     (dict(phi_deg=10**400), r"phi_deg must be finite \[deg\], got an integer of 401 digits"),
     (dict(n_cells=10**400), r"n_cells must be in \[1, 5000\] \[-\], got 1000.*\(401 characters"),
     (dict(state=np.array(["passive", "active"])), r"state must be a single value"),
@@ -102,11 +107,20 @@ def test_overflowing_and_non_scalar_inputs_refused(kw, match):
         psarc.solve(case, **kw)
 
 
-def test_physical_bounds_leave_the_extremes_finite():
+@pytest.mark.parametrize("lengths", [dict(height_m=100.0), dict(half_width_m=1e3, height_m=1e3),
+                                     dict(half_width_m=1e-3, height_m=1e-3)])
+def test_physical_bounds_leave_the_extremes_finite(lengths):
     # at the bounds themselves every product stays finite (the reason for the bounds)
     res = psarc.solve("silo2d", rho_kg_m3=1e6, g=1e5, surcharge_Pa=1e12, cohesion_Pa=1e11,
-                      phi_deg=60.0, phi_w_deg=30.0, n_cells=8, height_m=100.0)
+                      phi_deg=60.0, phi_w_deg=30.0, n_cells=8, **lengths)
     assert report.check_result(res) is None
+
+
+def test_a_hopper_at_the_length_bounds_is_finite():
+    # a 1 km cone to a 1 mm outlet, and a 1 mm cone marched to its apex
+    for kw in (dict(height_m=1e3, alpha_deg=45.0, outlet_half_width_m=1e-3, n_cells=4),
+               dict(height_m=1e-3, alpha_deg=45.0, n_cells=4)):
+        assert report.check_result(psarc.solve("cone3d", **kw)) is None
 
 
 # the rat-hole inputs of issue 17 that gave NaN, -1.8e22 Pa or ran for minutes

@@ -25,9 +25,13 @@ SILO = [
     ("cohesion 1e8 Pa", dict(cohesion_Pa=1e8), None),
     ("rho 1e-9", dict(rho_kg_m3=1e-9), None),
     ("H/b = 100", dict(height_m=100.0, half_width_m=1.0), None),
-    ("tiny silo", dict(half_width_m=1e-9, height_m=1e-8), None),
+    ("silo of 1 mm (the length bound)", dict(half_width_m=1e-3, height_m=1e-3), None),
+    ("b = 1e-9 m", dict(half_width_m=1e-9, height_m=1e-8),
+     r"half_width_m must be at least 0.001 \[m\] \(physical bound"),
     ("J = 1e6", dict(J=1e6), {"passive": "above the limit of 1000000 steps", "active": None}),
-    ("H/b = 1e7", dict(height_m=1e7), "above the limit of 1000000 steps"),
+    ("H/b = 1e6 (the length bounds)", dict(height_m=1e3, half_width_m=1e-3),
+     "above the limit of 1000000 steps"),
+    ("H = 1e7 m", dict(height_m=1e7), r"height_m must be at most 1000 \[m\] \(physical bound"),
     ("phi_w > phi", dict(phi_deg=30.0, phi_w_deg=30.000001), "phi_w_deg must not exceed phi_deg"),
     (
         "c > 0 at phi = 0",
@@ -46,7 +50,9 @@ HOPPER = [
     ("cohesion 1e8 Pa", dict(cohesion_Pa=1e8), None),
     ("steep alpha = 1 deg", dict(alpha_deg=1.0), None),
     ("alpha + beta = 89.6 deg", dict(alpha_deg=58.0), None),
-    ("outlet 1e-12 m", dict(outlet_half_width_m=1e-12), None),
+    ("outlet 1 mm under a 1 km wall", dict(height_m=1e3, outlet_half_width_m=1e-3), None),
+    ("outlet 1e-12 m", dict(outlet_half_width_m=1e-12),
+     r"outlet_half_width_m must be 0 or at least 0.001 \[m\] \(physical bound"),
     ("apex_cutoff 1e-15", dict(apex_cutoff=1e-15), None),
     ("uniform, outlet 0.5 m", dict(spacing="uniform", outlet_half_width_m=0.5), None),
     (
@@ -116,7 +122,7 @@ def test_extreme_input(case, label, params, refusal, state):
     # stress is a small difference of effective stresses (T / rho g H up to 3e3 here), and in
     # the active state towards a tiny outlet, where the stress grows like a power of r and the
     # first-order error of the exponent grows like ln(r_top / r_end) (measured 0.65 to 0.75).
-    tiny_end = "outlet 1e-12" in label or "cutoff 1e-15" in label
+    tiny_end = "outlet 1 mm" in label or "cutoff 1e-15" in label
     if "cohesion" not in label and not (state == "active" and tiny_end):
         w_e, w_a = ex.wall["sigma_w_Pa"].to_numpy(), ac.wall["sigma_w_Pa"].to_numpy()
         assert np.max(np.abs(w_e - w_a)) < 0.6 * np.max(np.abs(w_a))
@@ -175,7 +181,7 @@ def test_insert_nearly_touching_wall(fraction):
     ("surcharge 1e9 Pa", dict(surcharge_Pa=1e9)),
     ("cohesion 1e7 Pa", dict(cohesion_Pa=1e7)),
     ("alpha = 58 deg", dict(alpha_deg=58.0)),
-    ("outlet 1e-9 m", dict(outlet_half_width_m=1e-9)),
+    ("outlet 1 mm (the length bound)", dict(outlet_half_width_m=1e-3)),
     ("phi_w = 0", dict(phi_w_deg=0.0)),
 ])
 def test_rathole_extremes_accurate(label, params):
@@ -191,7 +197,7 @@ def test_rathole_extremes_accurate(label, params):
 def test_subnormal_apex_cutoff_is_refused():
     # found by a longer property run: a 2D cell area ~ r is subnormal at apex_cutoff 2.2e-313
     # and the march's division by it overflowed; now refused before the march
-    with pytest.raises(ValueError, match="underflow to 0 or overflow in double precision"):
+    with pytest.raises(ValueError, match="the last arc's wall length underflows the supported"):
         psarc.solve("wedge2d", state="active", phi_deg=4.0, phi_w_deg=0.0, alpha_deg=1.0,
                     height_m=1.0, apex_cutoff=2.2250738585e-313, n_cells=1)
 

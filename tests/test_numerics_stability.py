@@ -154,12 +154,12 @@ def test_uniform_steps_towards_apex(case):
 
 @pytest.mark.parametrize("params,what", [
     (dict(n_cells=5000), "cells"),
-    (dict(height_m=1e5, half_width_m=1.0), "steps"),
+    (dict(height_m=1e3, half_width_m=1e-2), "steps"),
 ])
 def test_grid_cap_refuses_before_allocating(params, what):
     """A stable grid larger than MAX_ARCS steps or MAX_GRID_CELLS cells is refused with the
     size it would need (it would not fit in memory): hopper with 5000 cells (2.6e5 steps), silo
-    with H/b = 1e5 (4.4e6 steps)."""
+    with H/b = 1e5 (4.4e6 steps; the lengths at their physical bounds allow H/b up to 1e6)."""
     case = "wedge2d" if "n_cells" in params else "silo2d"
     with pytest.raises(ValueError, match=r"the stable grid \(largest Courant number 0.9\) needs "
                                          r"n_arcs=\d+ steps x n_cells=\d+"):
@@ -172,19 +172,45 @@ def test_given_grid_above_cap_refused():
         psarc.build_scene("silo2d", n_arcs=10**6, n_cells=40)
 
 
-@pytest.mark.parametrize("case,params", [
-    ("cone3d", dict(apex_cutoff=1e-200)),
-    ("wedge2d", dict(height_m=1e200)),
-    ("silo3d", dict(half_width_m=1e-200, height_m=1e-200)),
-    ("silo3d", dict(half_width_m=1e200, height_m=1e200)),
+@pytest.mark.parametrize("case,params,name", [
+    ("wedge2d", dict(height_m=1e200), "height_m"),
+    ("silo3d", dict(half_width_m=1e-200, height_m=1e-3), "half_width_m"),
+    ("silo3d", dict(half_width_m=1e200, height_m=1.0), "half_width_m"),
+    ("cone3d", dict(outlet_half_width_m=1e-200), "outlet_half_width_m"),
 ])
-def test_unrepresentable_cells_refused(case, params):
-    """Lengths (or an apex cutoff) whose cell areas or volumes underflow to 0 or overflow gave
-    NaN before; now a ValueError from psarc.grid.arc_grid, before anything is allocated, with
-    no floating-point warning on the way."""
+def test_lengths_beyond_their_physical_bounds_refused(case, params, name):
+    """Lengths whose cell areas or volumes would underflow to 0 or overflow (NaN in the march
+    before) are outside the physical bounds of psarc.params: refused there, naming the input,
+    the bound and the value, with no floating-point warning on the way."""
+    value = params[name]
     with np.errstate(all="raise"):
-        with pytest.raises(ValueError, match="underflow to 0 or overflow in double precision"):
+        with pytest.raises(ValueError) as info:
             psarc.build_scene(case, n_cells=4, **params)
+    msg = str(info.value)
+    assert msg.startswith(f"{name} must be ") and "(physical bound: from a 1 mm" in msg
+    assert msg.endswith(f"got {value!r}") and "\n" not in msg
+
+
+@pytest.mark.parametrize("params", [
+    dict(height_m=1e-3, apex_cutoff=1.01e-100, n_cells=1),     # 3D volumes ~ r^3 at 1e-103 m
+    dict(alpha_deg=1e-300, phi_w_deg=0.0, apex_cutoff=0.5),    # wall angle theta_w = alpha
+])
+def test_cells_that_underflow_inside_the_bounds_are_refused_by_the_rule_of_normal_cells(params):
+    """Inside the length bounds a cone's cells still underflow at an apex cutoff near the
+    supported 1e-100 of the wall, or at a vanishing wall angle: psarc.grid.check_normal_cells
+    refuses them before anything is allocated, naming the rule and the labels."""
+    with np.errstate(all="raise"):
+        with pytest.raises(ValueError, match=r"cell areas and volumes must be normal doubles "
+                                             r"\(from 2.23e-308\): the cells between r = "
+                                             r".* underflow; use a larger apex_cutoff or "
+                                             r"alpha_deg"):
+            psarc.build_scene("cone3d", **params)
+
+
+def test_apex_cutoff_below_the_supported_range_refused():
+    with pytest.raises(ValueError, match=r"the last arc's wall length underflows the supported "
+                                         r"range \(apex_cutoff=1e-200"):
+        psarc.build_scene("cone3d", apex_cutoff=1e-200, n_cells=4)
 
 
 def test_vanishing_hopper_angle_refused_not_divided_by_zero():

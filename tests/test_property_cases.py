@@ -19,6 +19,7 @@ from hypothesis import HealthCheck, Phase, assume, given, settings
 from hypothesis import strategies as st
 
 import psarc
+from psarc.params import MAX_LENGTH, MIN_LENGTH
 
 CASES = list(psarc.CASES)
 MAX_STEPS = 800
@@ -35,7 +36,8 @@ REFUSALS = re.compile("|".join([
     r"leaves a tensile effective stress",               # silo-hopper transition (psarc.vessel)
     r"last arc's wall length underflows",                # apex_cutoff below the float range
     r"leaves no wall between the top arc and the last arc",  # rat hole: apex_cutoff -> 1
-    r"underflow to 0 or overflow in double precision",   # lengths beyond ~1e+-100
+    r"underflow to 0 or overflow in double precision",   # a vanishing alpha (hopper, insert)
+    r"cell areas and volumes must be normal doubles",    # psarc.grid.check_normal_cells
     r"= T must be at most",                             # tensile parameter c / tan(phi) cap
     # geometric rules of the annular cases (insert, rat hole), each naming the rule
     r"needs concave-down arcs", r"no concave-down arc", r"no annulus arc with label",
@@ -46,14 +48,15 @@ SLOW = {"insert3d", "rathole3d"}
 SETTINGS = settings(max_examples=12, deadline=None, derandomize=True,
                     suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
 
-# Scales for the parameters without an upper bound (SI units), drawn log-uniformly.
+# Scales for the parameters without an upper bound (SI units), drawn log-uniformly; the
+# lengths over their physical bounds (MIN_LENGTH to MAX_LENGTH).
 WIDE = {"rho_kg_m3": (1e-3, 1e5), "g": (1e-2, 1e2), "surcharge_Pa": (1e-3, 1e9),
         "cohesion_Pa": (1e-3, 1e7), "J": (1.0, 1e3)}
-SIZE = (1e-3, 1e2)     # lengths [m]
 
 
 def log_uniform(lo, hi):
-    return st.floats(math.log(lo), math.log(hi)).map(math.exp)
+    # clipped: exp(log(lo)) may round below lo
+    return st.floats(math.log(lo), math.log(hi)).map(lambda v: min(max(math.exp(v), lo), hi))
 
 
 def param_strategy(p):
@@ -67,7 +70,7 @@ def param_strategy(p):
     if p.lo is not None and p.hi is not None:
         s = st.floats(p.lo, p.hi, exclude_min=p.lo_open, exclude_max=p.hi_open)
     else:
-        lo, hi = WIDE.get(p.name, SIZE)
+        lo, hi = (p.bound_lo, p.bound) if p.bound_lo is not None else WIDE[p.name]
         s = log_uniform(lo, hi)
         if p.lo == 0.0 and not p.lo_open:
             s = st.just(0.0) | s
@@ -90,11 +93,12 @@ def valid_inputs(draw, case):
         out[name] = draw(st.floats(0.0, out["phi_deg"]))
     names = {p.name for p in psarc.CASES[case].PARAMS}
     if out.get("outlet_half_width_m", 0.0) > 0.0 and "height_m" in out:
-        # an outlet is valid below the top half-width: draw it as a fraction of that
+        # an outlet is valid below the top half-width (and inside the length bounds): draw it
+        # log-uniformly up to that, or keep the first draw if the hopper top is narrower
         top = out["height_m"] * math.tan(math.radians(out["alpha_deg"]))
-        outlet = draw(st.floats(1e-9, 0.999)) * top
-        if outlet > 0.0:                 # (a tiny alpha can underflow it: keep the first draw)
-            out["outlet_half_width_m"] = outlet
+        hi = min(0.999 * top, MAX_LENGTH)
+        if hi > MIN_LENGTH:
+            out["outlet_half_width_m"] = draw(log_uniform(MIN_LENGTH, hi))
     if "rathole_half_angle_deg" in names:
         out["rathole_half_angle_deg"] = draw(st.floats(0.1, 0.9)) * out["alpha_deg"]
         assume(out["rathole_half_angle_deg"] > 0.0)     # (a subnormal alpha underflows it)

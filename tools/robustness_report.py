@@ -57,12 +57,14 @@ SEED = 20261217
 
 
 # ---- random valid draws ------------------------------------------------------------------------
-#: Scales of the parameters without an upper bound, drawn log-uniformly (SI units).
+#: Scales of the parameters without an upper bound, drawn log-uniformly (SI units); the
+#: lengths are drawn over their physical bounds (params.MIN_LENGTH to params.MAX_LENGTH) but
+#: the insert and rat-hole sizes and the outlet, which must lie inside the hopper.
 SCALES = {"rho_kg_m3": (1e-3, 1e5), "g": (1e-2, 1e3), "surcharge_Pa": (1e-3, 1e9),
-          "cohesion_Pa": (1e-3, 1e7), "J": (1.0, 1e4), "half_width_m": (1e-3, 1e3),
-          "height_m": (1e-3, 1e3), "silo_height_m": (1e-3, 1e3),
-          "insert_apex_height_m": (1e-3, 1e3), "insert_base_radius_m": (1e-3, 1e2),
-          "rathole_top_diameter_m": (1e-3, 1e2), "outlet_half_width_m": (1e-4, 1e2)}
+          "cohesion_Pa": (1e-3, 1e7), "J": (1.0, 1e4),
+          "insert_base_radius_m": (params.MIN_LENGTH, 1e2),
+          "rathole_top_diameter_m": (params.MIN_LENGTH, 1e2),
+          "outlet_half_width_m": (params.MIN_LENGTH, 1e2)}
 
 
 def valid_draw(rng: np.random.Generator, case: str) -> dict:
@@ -80,8 +82,9 @@ def valid_draw(rng: np.random.Generator, case: str) -> dict:
         elif p.lo is not None and p.hi is not None:
             out[p.name] = float(rng.uniform(p.lo, p.hi))
         else:
-            lo, hi = SCALES.get(p.name, (1e-3, 1e3))
-            out[p.name] = float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
+            lo, hi = SCALES.get(p.name, (params.MIN_LENGTH, params.MAX_LENGTH))
+            out[p.name] = min(max(float(math.exp(rng.uniform(math.log(lo), math.log(hi)))), lo),
+                              hi)                     # exp(log(lo)) may round below lo
         if p.name == "J" and rng.random() < 0.7:
             out[p.name] = None                         # Mohr-Coulomb
         if p.name in ("surcharge_Pa", "cohesion_Pa") and case != "rathole3d" \
@@ -192,6 +195,8 @@ def invalid_values(case: str):
                 bad.append(p.hi + 1 if p.kind == "int" else p.hi + 1.0)
             if p.bound is not None:
                 bad.append(p.bound * 10.0)
+            if p.bound_lo is not None:
+                bad.append(p.bound_lo / 10.0)
             if p.kind == "int":
                 bad.append(2.5)
         for v in bad:
@@ -462,6 +467,9 @@ def limits_text() -> str:
         ("surcharge_Pa, cohesion_Pa, T = c / tan(phi)", f"{params.MAX_STRESS:g} Pa",
          "psarc.params.MAX_STRESS"),
         ("material ratio J", f"{params.MAX_J:g}", "psarc.params.MAX_J"),
+        ("lengths (heights, half-widths, radii, the outlet unless 0, the insert, the rat hole)",
+         f"{params.MIN_LENGTH:g} m to {params.MAX_LENGTH:g} m",
+         "psarc.params.MIN_LENGTH, MAX_LENGTH"),
     ]
     lines = ["| limit | value | constant |", "| --- | --- | --- |"]
     lines += [f"| {a} | {b} | `{c}` |" for a, b, c in rows]
@@ -496,6 +504,13 @@ The checks, each in one place:
   bulk solid or test rig that keep every product of the inputs inside double precision (the
   reason is in each message); integers of any size, arrays and sequences refused in one line;
   `n_modes` a whole number from 4 to `MAX_MODES` (`params.check_n_modes`);
+- the lengths (`params.MIN_LENGTH`, `params.MAX_LENGTH`): from a 1 mm laboratory model (an
+  outlet a few particles of a fine powder wide; no bulk solid flows through less) to a 1 km
+  structure (the tallest silos are about 100 m, the largest stockpiles a few hundred metres).
+  Inside these bounds, and the grid's size caps, every cell area and volume is a normal double
+  and every stress (up to `rho g H` at the density and gravity bounds) is far from overflow; a
+  cell still underflows only towards an apex cut off at a tiny `apex_cutoff` or in a hopper of
+  a vanishing wall angle, which `psarc.grid.check_normal_cells` refuses by name;
 - the cost of a job (`psarc.grid.check_cost`), before anything is allocated: steps, cells (the
   total of a vessel's two sections; the annular grids of insert3d and rathole3d included) and,
   for an accurate solve, Chebyshev values; the refusal gives advice;
