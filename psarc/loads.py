@@ -415,8 +415,8 @@ def rathole_table(scene, sigma_eff, inner_sigma_eff) -> pd.DataFrame:
     surface), ``sigma_phi_eq_Pa`` (hoop stress from the horizontal balance, innermost cells),
     ``sigma_phi_hvk_Pa`` (Haar-von Karman closure of :mod:`psarc.azimuthal`, ``sigma_phi =
     sigma_theta``: 0 at a free surface),
-    ``sigma_R_cell_Pa`` (the innermost cell), ``stability_index`` (:func:`stability_index` of
-    the surface state ``(0, sigma_R, sigma_phi_eq)``: > 1, the surface cannot carry it).
+    ``sigma_R_cell_Pa`` (the innermost cell), ``stability_index`` (:func:`stress_ratio_utilisation`
+    of the surface state ``(0, sigma_R, sigma_phi_eq)``: > 1, the surface cannot carry it).
 
     Parameters
     ----------
@@ -467,15 +467,15 @@ def rathole_table(scene, sigma_eff, inner_sigma_eff) -> pd.DataFrame:
             "sigma_phi_eq_Pa": hoop,
             "sigma_phi_hvk_Pa": np.full(scene.r.size, hvk),
             "sigma_R_cell_Pa": sigma_eff[:, 0] - scene.T,
-            "stability_index": stability_index(
+            "stability_index": stress_ratio_utilisation(
                 np.full(scene.r.size, s_theta_b), np.full(scene.r.size, s_R_b), hoop, J_mc, scene.T
             ),
         }
     )
 
 
-def stability_index(s1, s2, s3, J_mc: float, T: float):
-    r"""Mohr-Coulomb utilisation of a stress state from its three principal stresses. [-]
+def stress_ratio_utilisation(s1, s2, s3, J_mc: float, T: float):
+    r"""Mohr-Coulomb utilisation of a stress state from the ratio of its principal stresses. [-]
 
     .. math:: U = \frac{\sigma_{max} + T}{J_{MC} (\sigma_{min} + T)}
 
@@ -501,6 +501,22 @@ def stability_index(s1, s2, s3, J_mc: float, T: float):
     lo, hi = st.min(axis=0) + T, st.max(axis=0) + T
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.where(lo > 0.0, hi / (J_mc * np.where(lo > 0.0, lo, 1.0)), np.inf)
+
+
+def stability_index(s1, s2, s3, J_mc: float, T: float):
+    """Deprecated name of :func:`stress_ratio_utilisation` (the rat-hole stability index of
+    docs/rathole.md is :func:`psarc.rathole.stability_index`). [-]
+
+    Parameters
+    ----------
+    s1, s2, s3, J_mc, T
+        As :func:`stress_ratio_utilisation` ([Pa], [Pa], [Pa], [-], [Pa]).
+    """
+    import warnings
+
+    warnings.warn("psarc.loads.stability_index is deprecated: use "
+                  "psarc.loads.stress_ratio_utilisation", DeprecationWarning, stacklevel=2)
+    return stress_ratio_utilisation(s1, s2, s3, J_mc, T)
 
 
 # ---- the tables of a scene's inner surface ----------------------------------------------------

@@ -39,6 +39,22 @@ def test_utilisation_is_one_on_yield_and_grows_outside():
         az.mc_utilisation(1.0, 1.0, 1.0, 0.5)
 
 
+def test_the_stress_ratio_utilisation_meets_the_mohr_coulomb_utilisation_at_yield():
+    """docs/nomenclature.md: loads.stress_ratio_utilisation (I-8, the rat-hole face column
+    ``stability_index``) and admissibility.mc_utilisation are both 1 on yield
+    (``sigma_1' = J sigma_3'``) and both above 1 beyond it; the old name warns and agrees."""
+    from psarc.loads import stability_index, stress_ratio_utilisation
+
+    J, T = material_ratio_mohr_coulomb(30.0), 500.0   # J = 3
+    on, beyond = (3.0 - T, 1.0 - T, 2.0 - T), (6.0 - T, 1.0 - T, 2.0 - T)  # real stresses
+    assert stress_ratio_utilisation(*on, J, T) == pytest.approx(1.0, rel=1e-15)
+    assert az.mc_utilisation(*(s + T for s in on), J) == pytest.approx(1.0, rel=1e-15)
+    assert stress_ratio_utilisation(*beyond, J, T) == pytest.approx(2.0, rel=1e-15)
+    assert az.mc_utilisation(*(s + T for s in beyond), J) > 1.0
+    with pytest.warns(DeprecationWarning, match="use psarc.loads.stress_ratio_utilisation"):
+        assert stability_index(*beyond, J, T) == stress_ratio_utilisation(*beyond, J, T)
+
+
 @pytest.mark.parametrize("case,method", [("silo_cone3d", "explicit"), ("cone3d", "accurate"),
                                          ("insert3d", "explicit")])
 def test_every_3d_field_carries_the_column_against_a_hand_computation(case, method):
