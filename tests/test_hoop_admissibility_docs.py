@@ -33,3 +33,25 @@ def test_generated_section_is_up_to_date():
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     assert mod.main(["--check"]) == 0
+
+
+def test_the_generated_section_rule(tmp_path, capsys):
+    """tools/_docsection.py, the one rule of the tools that write a docs section: the text
+    around the markers is kept, ``--check`` says stale (1) or current (0), no markers is 2."""
+    path = pathlib.Path(__file__).resolve().parents[1] / "tools" / "_docsection.py"
+    spec = importlib.util.spec_from_file_location("_docsection", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    begin, end = "<!-- BEGIN -->", "<!-- END -->"
+    doc = tmp_path / "page.md"
+    doc.write_text(f"head\n{begin}\nold\n{end}\ntail\n")
+    section = lambda: f"{begin}\nnew\n{end}\n"  # noqa: E731
+    args = (doc, begin, end, section, "python tools/x.py")
+    assert mod.main("d", *args, argv=["--check"]) == 1
+    assert "page.md is stale: run python tools/x.py" in capsys.readouterr().err
+    assert mod.main("d", *args, argv=[]) == 0
+    assert doc.read_text() == f"head\n{begin}\nnew\n{end}\ntail\n"
+    assert mod.main("d", *args, argv=["--check"]) == 0
+    doc.write_text("no markers\n")
+    assert mod.main("d", *args, argv=["--check"]) == 2
+    assert doc.read_text() == "no markers\n"

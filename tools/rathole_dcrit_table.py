@@ -22,7 +22,6 @@ Exit codes: 0 written or up to date, 1 stale (``--check``), 2 usage error.
 
 from __future__ import annotations
 
-import argparse
 import math
 import pathlib
 import sys
@@ -31,6 +30,9 @@ import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tools"))
+
+import _docsection  # noqa: E402
 
 import psarc  # noqa: E402
 from psarc.loads import unconfined_yield_strength  # noqa: E402
@@ -214,25 +216,8 @@ def generate() -> str:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument(
-        "--check", action="store_true", help="exit 1 if docs/rathole.md's section is stale"
-    )
-    args = ap.parse_args(argv)
-    text = DOC.read_text()
-    if BEGIN not in text or END not in text:
-        print(f"{DOC}: markers not found", file=sys.stderr)
-        return 2
-    head, rest = text.split(BEGIN, 1)
-    _, tail = rest.split(END + "\n", 1) if END + "\n" in rest else rest.split(END, 1)
-    new = head + generate() + tail
-    if args.check:
-        if new != text:
-            print(f"{DOC} is stale: run python tools/rathole_dcrit_table.py", file=sys.stderr)
-            return 1
-        return 0
-    DOC.write_text(new)
-    return 0
+    return _docsection.main(__doc__.splitlines()[0], DOC, BEGIN, END, generate,
+                            "python tools/rathole_dcrit_table.py", argv)
 
 
 if __name__ == "__main__":
