@@ -143,9 +143,10 @@ MAX_STRESS = 1e12      # [Pa]
 MAX_J = 1e12
 STRESS_REASON = "a hundred times the strength of steel; stresses must stay representable"
 #: Physical bounds of every length (heights, half-widths, radii, the outlet, the insert, the rat
-#: hole; docs/robustness.md): from a 1 mm laboratory model (an outlet of a few particles of a
-#: fine powder) to a 1 km structure (the tallest silos are about 100 m). Inside them every cell
-#: area and volume of a grid within the size caps of psarc.grid is a normal double.
+#: hole; docs/robustness.md): from a 1 mm laboratory model (a hopper outlet a few grains of a
+#: fine sand wide) to a 1 km structure (the tallest silos are about 100 m high). Inside them
+#: every cell area and volume of a grid within the size caps of psarc.grid is a normal double
+#: (but towards an apex cut off at a tiny apex_cutoff: psarc.grid.check_normal_cells).
 MIN_LENGTH = 1e-3      # [m]
 MAX_LENGTH = 1e3       # [m]
 LENGTH_REASON = "from a 1 mm laboratory model to a 1 km structure"

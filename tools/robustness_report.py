@@ -504,9 +504,9 @@ The checks, each in one place:
   bulk solid or test rig that keep every product of the inputs inside double precision (the
   reason is in each message); integers of any size, arrays and sequences refused in one line;
   `n_modes` a whole number from 4 to `MAX_MODES` (`params.check_n_modes`);
-- the lengths (`params.MIN_LENGTH`, `params.MAX_LENGTH`): from a 1 mm laboratory model (an
-  outlet a few particles of a fine powder wide; no bulk solid flows through less) to a 1 km
-  structure (the tallest silos are about 100 m, the largest stockpiles a few hundred metres).
+- the lengths (`params.MIN_LENGTH`, `params.MAX_LENGTH`): from a 1 mm laboratory model (a
+  hopper outlet a few grains of a fine sand wide) to a 1 km structure (the tallest silos are
+  about 100 m high).
   Inside these bounds, and the grid's size caps, every cell area and volume is a normal double
   and every stress (up to `rho g H` at the density and gravity bounds) is far from overflow; a
   cell still underflows only towards an apex cut off at a tiny `apex_cutoff` or in a hopper of
