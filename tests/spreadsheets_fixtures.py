@@ -23,6 +23,7 @@ from psarc.spreadsheets.layout import (
     ANNULAR_CASES,
     MARCH_ROW0,
     PIECE_COLUMNS,
+    SAMPLE_ROW0,
     SPREADSHEET_GRID,
     _arc_width,
 )
@@ -148,7 +149,7 @@ def read_layout(path, case: str):
 @functools.cache
 def _read_march(path, case: str, sheet: str = "March"):
     lay = read_layout(path, case)
-    width = _arc_width(lay) if sheet == "Arcs" else lay.col_W0 + lay.n_cells - 1
+    width = _arc_width(lay) if sheet == "Arcs" else lay.march_width
     wb = load_workbook(path, read_only=True, data_only=True)
     try:
         rows = wb[sheet].iter_rows(min_row=MARCH_ROW0, max_row=lay.last_row,
@@ -159,6 +160,22 @@ def _read_march(path, case: str, sheet: str = "March"):
     bad = [v for v in data.ravel() if not isinstance(v, (int, float))]
     assert not bad, f"{path}: non-numeric March values (formula errors?): {bad[:5]}"
     return lay, data.astype(float)
+
+
+def read_block(path, sheet: str, rows: int, col0: int, cols: int) -> np.ndarray:
+    """``rows`` x ``cols`` numbers of a sheet from row SAMPLE_ROW0, column ``col0`` (the Faces
+    and Courant sheets of the rat hole), as floats (NaN for empty cells); text (a formula
+    error) fails."""
+    wb = load_workbook(path, read_only=True, data_only=True)
+    try:
+        data = [list(r) for r in wb[sheet].iter_rows(
+            min_row=SAMPLE_ROW0, max_row=SAMPLE_ROW0 + rows - 1, min_col=col0,
+            max_col=col0 + cols - 1, values_only=True)]
+    finally:
+        wb.close()
+    bad = [v for r in data for v in r if not isinstance(v, (int, float)) and v is not None]
+    assert not bad, f"{path}: non-numeric {sheet} values (formula errors?): {bad[:5]}"
+    return np.array([[np.nan if v is None else v for v in r] for r in data], dtype=float)
 
 
 def set_input(src, dst, name: str, value: float) -> Path:

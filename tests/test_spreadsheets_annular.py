@@ -26,7 +26,8 @@ from psarc.annular_arcs import LINE, inner_contact_angle, solve_arc
 from psarc.geometry import turning_angle
 from psarc.spreadsheets.annular import spreadsheet_result, spreadsheet_scene
 from psarc.spreadsheets.annular_derived import annular_labels, annular_t_sing
-from psarc.spreadsheets.layout import ANNULAR_SHEETS, ANNULAR_STEPS, MARCH_ROW0, PIECE_COLUMNS
+from psarc.spreadsheets.layout import ANNULAR_STEPS, MARCH_ROW0, PIECE_COLUMNS, annular_sheets
+from psarc.spreadsheets.rathole import sheet_max_courant
 from psarc.spreadsheets.workbooks import formula_workbook, layout_for, to_workbook
 
 #: Closed form against Newton-Raphson: both are exact to round-off; the arcs' condition numbers
@@ -161,7 +162,10 @@ def test_grid_rule_ends_on_every_piece_end_and_is_geometric_towards_t_sing():
 def test_spreadsheet_grid_is_stable_and_psarc_result_is_the_explicit_march():
     for case in ("insert3d", "rathole3d"):
         res = spreadsheet_result(case)
-        assert res.meta["max_courant"] <= 1.0 and res.meta["n_arcs"] == sum(ANNULAR_STEPS[case])
+        assert sheet_max_courant(res.scene) <= 1.0
+        assert res.meta["n_arcs"] == sum(ANNULAR_STEPS[case])
+        if case == "insert3d":
+            assert res.meta["max_courant"] == sheet_max_courant(res.scene)
         assert res.wall["sigma_w_Pa"].max() > 1000.0                    # developed stresses
         # the slice balance of psarc (I-7) holds on the sheet's grid
         s = res.slices
@@ -174,10 +178,35 @@ def test_spreadsheet_grid_is_stable_and_psarc_result_is_the_explicit_march():
         )
 
 
+def test_rathole_sheet_grid_is_psarc_own_grid_rule():
+    """The rat hole's sheet follows psarc's grid rule (docs/theory-insert.md I-11): at the
+    default inputs its 8 x 28 grid is psarc's own automatic grid; the first N steps give the
+    jump cell (cell i in step i) the Courant number 1, the rest at most 1; and the faces are of
+    equal crossing time on the top arc."""
+    from psarc.scene import coefficients
+    from psarc.solve import build_scene
+    from psarc.solvers.march import courant_numbers
+
+    scene = spreadsheet_scene("rathole3d")
+    n = scene.n_cells
+    own = build_scene("rathole3d", **{k: v for k, v in scene.inputs.items() if k != "n_arcs"})
+    np.testing.assert_array_equal(scene.r, own.r)
+    np.testing.assert_array_equal(scene.eta_faces, own.eta_faces)
+    A, B, _, dr = coefficients(scene)
+    nu = courant_numbers(A[:-1], B, dr[:, None])
+    np.testing.assert_allclose(nu[np.arange(n), np.arange(n)], 1.0, rtol=0, atol=1e-12)
+    assert 1.0 < nu[:n].max() < 1.1 and nu[n:].max() <= 0.8      # implicit above, explicit below
+    res = spreadsheet_result("rathole3d")
+    assert res.meta["jump_arc"] == n and res.meta["max_courant"] == nu.max()
+    # another input: the same rule with n_arcs - n_cells steps below the arrival arc
+    other = spreadsheet_scene("rathole3d", phi_w_deg=15.0)
+    assert other.r.size == scene.r.size and sheet_max_courant(other) <= 1.0
+
+
 def test_export_of_psarc_own_grid_uses_the_annular_layout(tmp_path):
     res = psarc.solve("rathole3d", cohesion_Pa=2000.0, rathole_half_angle_deg=5.0, n_cells=6)
     wb = load_workbook(to_workbook(res, tmp_path / "r.xlsx"), data_only=True)
-    assert wb.sheetnames == list(ANNULAR_SHEETS)
+    assert wb.sheetnames == list(annular_sheets("rathole3d"))
     n, rows = 6, res.scene.r.size
     lay = layout_for("rathole3d", n, rows - 1, steps=(rows - 1,))
     block = np.array(
@@ -231,9 +260,15 @@ def test_annular_errors():
     ):
         formula_workbook("insert3d", steps=(10, 5, 10))
     with pytest.raises(
-        ValueError, match=r"n_arcs must equal the sum of the steps per piece \(60,\)"
+        ValueError, match=r"n_arcs must equal the sum of the steps per piece \(28,\)"
     ):
         layout_for("rathole3d", 8, 10)
+    with pytest.raises(ValueError, match=r"steps must give the one piece of the rat hole"):
+        spreadsheet_scene("rathole3d", steps=(20, 8))
+    # the rat hole's grid is psarc's rule: its refusal of too few steps below the arrival arc
+    with pytest.raises(ValueError, match=r"n_arcs=12 makes the explicit march unstable.*"
+                                         r"use n_arcs=28"):
+        formula_workbook("rathole3d", steps=(12,))
     with pytest.raises(ValueError, match="cohesion_Pa is required"):
         formula_workbook("rathole3d", cohesion_Pa=None)
     with pytest.raises(ValueError, match="give exactly one of rathole_half_angle_deg"):

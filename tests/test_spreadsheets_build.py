@@ -15,11 +15,11 @@ from spreadsheets_fixtures import CASES, ROOT, SHEETS_DIR
 import psarc
 from psarc.spreadsheets.layout import (
     ANNULAR_CASES,
-    ANNULAR_SHEETS,
     FIXED_DATE,
     MARCH_ROW0,
     SHEETS,
     SPREADSHEET_GRID,
+    annular_sheets,
     input_params,
 )
 from psarc.spreadsheets.workbooks import formula_workbook, layout_for, to_workbook, workbook_bytes
@@ -47,7 +47,7 @@ def cells(wb) -> dict:
 def test_committed_workbook_is_what_the_generator_produces(case):
     fresh_bytes = workbook_bytes(formula_workbook(case, accuracy=True))
     committed = load_workbook(SHEETS_DIR / f"{case}.xlsx")
-    assert committed.sheetnames == list(ANNULAR_SHEETS if case in ANNULAR_CASES else SHEETS)
+    assert committed.sheetnames == list(annular_sheets(case) if case in ANNULAR_CASES else SHEETS)
     if (SHEETS_DIR / f"{case}.xlsx").read_bytes() != fresh_bytes:
         # the output is deterministic, so equal bytes settle it; otherwise name the first cells
         fresh = load_workbook(io.BytesIO(fresh_bytes))
@@ -93,7 +93,15 @@ def test_march_is_live_formulas_of_the_inputs(case):
         arcs = wb["Arcs"]
         assert ws.cell(MARCH_ROW0 + 1, 2).value == f"=Arcs!C{MARCH_ROW0 + 1}"
         assert "t_sing_m" not in arcs.cell(MARCH_ROW0 + 1, 3).value   # by address: Derived!$Q$..
-        assert arcs.cell(MARCH_ROW0 + 1, 3).value.startswith("=Derived!$")
+        if case == "rathole3d":   # the jump-following steps: from the previous row's A and B
+            f1 = arcs.cell(MARCH_ROW0 + 1, 3).value
+            assert f1.startswith("=MAX(Derived!$") and re.search(
+                rf"C{MARCH_ROW0}-March!U{MARCH_ROW0}/\(-March!AD{MARCH_ROW0}\)", f1), f1
+            below = arcs.cell(MARCH_ROW0 + lay.n_cells + 1, 3).value
+            assert below.startswith("=Courant!$I$"), below
+            rathole_sample_sheets_are_live(wb, lay)
+        else:
+            assert arcs.cell(MARCH_ROW0 + 1, 3).value.startswith("=Derived!$")
         for row in arcs.iter_rows(min_row=MARCH_ROW0, max_row=lay.last_row, min_col=3):
             for c in row:
                 # constants only where the layout fixes them: dtheta_a/dt = 0 (line), dl/dt = -1
@@ -111,6 +119,31 @@ def test_march_is_live_formulas_of_the_inputs(case):
     else:
         assert ws.cell(MARCH_ROW0 + 1, 2).value.count("r_top_m") >= 1   # r from the inputs
     assert wb["Inputs"].max_row == 1 + len(input_params(case))
+
+
+def rathole_sample_sheets_are_live(wb, lay):
+    """The Faces and Courant sheets: formulas of the Arcs sheet's top and arrival arcs (so of
+    the inputs), constants only where the rule fixes them (indices, C_0 = 0, the last sample's
+    eta = 1 and the end faces)."""
+    from psarc.cases.rathole3d import FACE_SAMPLES
+    from psarc.spreadsheets.layout import COURANT_SAMPLES, SAMPLE_ROW0
+    faces, courant = wb["Faces"], wb["Courant"]
+    for ws, rows in ((faces, FACE_SAMPLES + 1), (courant, COURANT_SAMPLES)):
+        for row in ws.iter_rows(min_row=SAMPLE_ROW0, max_row=SAMPLE_ROW0 + rows - 1):
+            for c in row:
+                v = c.value
+                if v is None or isinstance(v, str) and v.startswith("="):
+                    continue
+                idx = c.column in (1, 6)            # f, k, s: the index columns
+                fixed = (v == 0.0 and c.row == SAMPLE_ROW0 and c.column in (4, 15)) or (
+                    ws is faces and c.column == 4 and c.row == SAMPLE_ROW0 + lay.n_cells) or (
+                    ws is faces and c.column == 7 and c.row == SAMPLE_ROW0 + FACE_SAMPLES)
+                assert idx or fixed, f"{ws.title}!{c.coordinate} holds {v!r}"
+    assert "Arcs!$I$3" in faces.cell(SAMPLE_ROW0 + 5, 8).value      # theta from the top arc
+    assert faces.cell(SAMPLE_ROW0 + 1, 3).value.startswith("=MATCH(")
+    assert "INDEX(" in faces.cell(SAMPLE_ROW0 + 1, 4).value
+    assert f"Arcs!$C${MARCH_ROW0 + lay.n_cells}" in courant.cell(SAMPLE_ROW0 + 5, 2).value
+    assert courant.cell(SAMPLE_ROW0 + 1, 8).value.startswith("=MATCH(")
 
 
 @pytest.mark.parametrize("case", CASES)

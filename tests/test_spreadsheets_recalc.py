@@ -15,6 +15,7 @@ from spreadsheets_fixtures import (
     RTOL,
     VARIANTS,
     changed_input,
+    read_block,
     read_inputs,
     read_march,
 )
@@ -113,6 +114,7 @@ def annular_matches_psarc(path, case):
     """Annular models: every Arcs and March column against psarc on the sheet's grid."""
     from psarc.solve import march_annular
     from psarc.spreadsheets.annular import _arcs_values, annular_fluxes, spreadsheet_result
+    from psarc.spreadsheets.rathole import update_values
     lay, data = read_march(path, case)
     _, arcs = read_march(path, case, "Arcs")
     inputs = read_inputs(path)
@@ -141,17 +143,59 @@ def annular_matches_psarc(path, case):
     # B = 0 exactly at the apex zone's fixed wall point (dz/dt = dx/dt = 0) and on the axis; the
     # computed values there are rounding residues of terms of the row's size, either sign
     assert_cells(data[:-1, lay.col_B0 - 1: lay.col_B0 + n], B, "B", lay.col_B0, row_floor=True)
-    assert_cells(
-        data[:-1, lay.col_flux0 - 1 : lay.col_flux0 + n],
-        annular_fluxes(scene, B, sigma),
-        "flux",
-        lay.col_flux0,
-        row_floor=True,
-    )
+    if case == "rathole3d":   # the locally implicit update: Phi, then keep, out, imp
+        phi, coef = update_values(scene, sigma)
+        # keep and imp are rounding residues of either sign in the jump cell (Courant number
+        # 1): relative to the row's largest value, as B
+        assert_cells(data[:-1, lay.col_flux0 - 1: lay.col_flux0 + n], phi, "Phi", lay.col_flux0,
+                     row_floor=True)
+        assert_cells(data[:-1, lay.col_keep0 - 1: lay.col_imp0 + n - 1], coef, "keep/out/imp",
+                     lay.col_keep0, row_floor=True)
+        rathole_grid_matches_psarc(path, lay, scene)
+    else:
+        assert_cells(
+            data[:-1, lay.col_flux0 - 1 : lay.col_flux0 + n],
+            annular_fluxes(scene, B, sigma),
+            "flux",
+            lay.col_flux0,
+            row_floor=True,
+        )
     assert_weights(
         data[:-1, lay.col_W0 - 1 : lay.col_W0 - 1 + n], W, shoelace_scale(scene), "W", lay.col_W0
     )
     return res, data, lay
+
+
+def rathole_grid_matches_psarc(path, lay, scene):
+    """The rat hole's Faces and Courant sheets against psarc's grid rule (I-11): the samples,
+    their integrals, the bracketing sample of every face and label (MATCH: the same integer)
+    and the faces and labels themselves."""
+    from psarc.cases.rathole3d import FACE_SAMPLES
+    from psarc.spreadsheets.layout import COURANT_SAMPLES
+    from psarc.spreadsheets.rathole import (
+        FACE_HEADS,
+        FACE_SAMPLE_COL0,
+        FACE_SAMPLE_HEADS,
+        LABEL_COL0,
+        LABEL_HEADS,
+        courant_values,
+        faces_values,
+    )
+    n = lay.n_cells
+    faces, samples = faces_values(lay, scene)
+    got_faces = read_block(path, "Faces", n + 1, 1, len(FACE_HEADS))
+    got_samples = read_block(path, "Faces", FACE_SAMPLES + 1, FACE_SAMPLE_COL0,
+                             len(FACE_SAMPLE_HEADS))
+    assert_cells(got_samples, samples, "Faces samples", FACE_SAMPLE_COL0, row_floor=True)
+    np.testing.assert_array_equal(got_faces[:, 2], faces[:, 2])   # the bracketing samples
+    assert_cells(got_faces, faces, "Faces", 1)
+    csamples, labels = courant_values(lay, scene)
+    got = read_block(path, "Courant", COURANT_SAMPLES, 1, csamples.shape[1])
+    keep = ~np.isnan(csamples[0])            # the blank columns between the tables
+    assert_cells(got[:, keep], csamples[:, keep], "Courant samples", 1, row_floor=True)
+    got_labels = read_block(path, "Courant", lay.n_below + 1, LABEL_COL0, len(LABEL_HEADS))
+    np.testing.assert_array_equal(got_labels[:, 2], labels[:, 2])
+    assert_cells(got_labels, labels, "Courant labels", LABEL_COL0)
 
 
 def march_matches_psarc(path, case):

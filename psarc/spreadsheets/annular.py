@@ -58,15 +58,26 @@ from .layout import (
     write_arc_rows,
 )
 from .presentation import fit_widths, number_formats, print_setup
+from .rathole import (
+    courant_sheet,
+    faces_sheet,
+    label_formula,
+    march_heads,
+    update_formulas,
+    update_values,
+)
 
 
 def spreadsheet_scene(case: str, **inputs) -> Scene:
     """psarc's scene of an annular spreadsheet model: the case's family on the sheet's labels.
 
     ``steps`` (keyword, default :data:`ANNULAR_STEPS`) gives the steps per piece; ``n_arcs``, if
-    given, must equal their sum. The labels follow :func:`annular_labels` (the rule of the
-    ``Arcs`` sheet), not psarc's own Courant-equidistributing grid, so that the sheet needs no
-    sampled Courant table; the march on them is :func:`psarc.cases.insert3d.march_annular`.
+    given, must equal their sum. The insert's labels follow :func:`annular_labels` (the rule of
+    the ``Arcs`` sheet), not psarc's own Courant-equidistributing grid, so that the sheet needs
+    no sampled Courant table; the march on them is :func:`psarc.solve.march_annular`. The rat
+    hole's sheet has psarc's own rule (faces of equal crossing time, labels that carry the
+    corner's jump, then the Courant integral equidistributed over ``n_arcs - n_cells`` steps:
+    :func:`psarc.cases.rathole3d.jump_grid`), so its scene is the case's own with ``n_arcs``.
     """
     if case not in ANNULAR_CASES:
         raise ValueError(
@@ -80,6 +91,11 @@ def spreadsheet_scene(case: str, **inputs) -> Scene:
             f"n_arcs must equal the sum of the steps per piece {steps} ({sum(steps)}) in a "
             f"spreadsheet model of {case!r}; got {p['n_arcs']}"
         )
+    if case == "rathole3d":
+        if len(steps) != 1:
+            raise ValueError(f"steps must give the one piece of the rat hole its steps, e.g. "
+                             f"(28,); got {steps}")
+        return get_case(case).build_scene(p)
     base = get_case(case).build_scene({**p, "n_arcs": None})
     fam = base.family
     if len(steps) != len(fam.pieces) or min(steps) < 1:
@@ -123,7 +139,9 @@ def _arcs_formulas(lay: Layout, i: int):
     c = {name: _a(_arc_col(lay, name), row) for name in ARC_SCALARS}
     lp, k = _label_piece(lay, i)
     L = lambda name: _piece_ref(lay, lp, name)  # noqa: E731
-    if k == 0:
+    if lay.case == "rathole3d":
+        t_f = label_formula(lay, i)
+    elif k == 0:
         t_f = f"={L('t_hi_m')}"
     elif k == lay.steps[lp - 1]:
         t_f = f"={L('t_lo_m')}"
@@ -284,19 +302,24 @@ def _annular_march_formulas(lay: Layout, i: int):
     out = [i, f"={AR('t_m')}", None if last else f"={t}-{_a(2, row + 1)}",
            f"={AR('r_m')}*cos_alpha", f"={AR('r_m')}*sin_alpha"]
     out += march_stress_formulas(lay, i)
+    if rat:   # the locally implicit update (I-11)
+        sigma, phi, coef = update_formulas(lay, i)
+        out[lay.col_sigma0 - 1: lay.col_sigma0 - 1 + n] = sigma
     out += [
         f"=0.5*{AR('z', j + 1)}*{AR('z', j + 1)}-0.5*{AR('z', j)}*{AR('z', j)}" for j in range(n)
     ]
     if last:
         out += [None] * (3 * n + 2)
-        return out
+        return out + ([None] * (3 * n) if rat else [])
     for f in range(n + 1):   # B = -z (h sin theta k + m cos theta), h, m of I-4a
         th, zt, xt = AR("theta", f), AR("zt", f), AR("xt", f)
         h = f"(COS({th})*{xt}+SIN({th})*{zt})"
         m = f"(COS({th})*{zt}-SIN({th})*{xt})"
         out.append(f"={AR('z', f)}*(-({h}*SIN({th})*k_ratio+{m}*COS({th})))")
-    for f in range(n + 1):
-        left = ("sigma_b_eff_Pa" if rat else "0") if f == 0 else S[f - 1]
+    if rat:
+        out += phi
+    for f in range(0 if rat else n + 1):
+        left = "0" if f == 0 else S[f - 1]
         right = "0" if f == n else S[f]
         out.append(f"={Bcol[f]}*IF({Bcol[f]}<=0,{left},{right})")
     for j in range(n):       # W = gamma (quadrilateral moment + upper segment - lower segment)
@@ -305,12 +328,18 @@ def _annular_march_formulas(lay: Layout, i: int):
         quad = (f"(({z0}+{z1})*({z0}*{x1}-{z1}*{x0})+({z1}+{z2})*({z1}*{x2}-{z2}*{x1})+"
                 f"({z2}+{z3})*({z2}*{x3}-{z3}*{x2})+({z3}+{z0})*({z3}*{x0}-{z0}*{x3}))/6")
         out.append(f"=gamma_N_m3*({quad}+({AR('mseg', j)}-{AR1('mseg', j)}))")
-    return out
+    return out + (coef if rat else [])
 
 
 def _annular_march_values(lay: Layout, scene: Scene, sigma_eff: np.ndarray, wall) -> np.ndarray:
     _, B, _, _ = coefficients(scene)
-    return _march_values(lay, scene, sigma_eff, wall, annular_fluxes(scene, B, sigma_eff))
+    if lay.case != "rathole3d":
+        return _march_values(lay, scene, sigma_eff, wall, annular_fluxes(scene, B, sigma_eff))
+    phi, coef = update_values(scene, sigma_eff)
+    out = _march_values(lay, scene, sigma_eff, wall, phi)
+    extra = np.full((out.shape[0], coef.shape[1]), np.nan)
+    extra[:-1] = coef
+    return np.hstack([out, extra])
 
 
 def annular_fluxes(scene: Scene, B, sigma_eff) -> np.ndarray:
@@ -323,6 +352,19 @@ def annular_fluxes(scene: Scene, B, sigma_eff) -> np.ndarray:
     return flux
 
 
+RATHOLE_GRID_RULE = (
+    "psarc's own (docs/theory-insert.md I-11, psarc.cases.rathole3d.jump_grid): faces of equal "
+    "crossing time on the top arc (Faces sheet); the first n_cells steps carry the jump from the "
+    "top corner one cell each (Arcs!C from the previous row's A and B: Courant number 1 in the "
+    "jump cell), the other n_arcs - n_cells equidistribute the Courant number (Courant sheet); "
+    "psarc: psarc.spreadsheets.annular.spreadsheet_scene / spreadsheet_result")
+RATHOLE_SCHEME = (
+    "locally implicit upwind march, docs/theory-insert.md I-11 "
+    "(psarc.solvers.march.locally_implicit_march): the explicit upwind update where the Courant "
+    "number is at most 1, the theta-scheme with theta = 1 - 1/nu above; one March row per arc, "
+    "top first, swept from the free surface to the wall")
+
+
 def _annular_march_sheet(wb: Workbook, lay: Layout, values: np.ndarray | None):
     heads, groups = _march_headers(lay)
     heads[1] = "t (march label) [m]"
@@ -332,6 +374,8 @@ def _annular_march_sheet(wb: Workbook, lay: Layout, values: np.ndarray | None):
                              if lay.case == "rathole3d" else "side fluxes B sigma_upwind")
     groups[lay.col_A0] = "projected cell areas A = (z_j+1^2 - z_j^2)/2"
     groups[lay.col_W0] = "cell weights over the step (I-5)"
+    if lay.case == "rathole3d":
+        march_heads(lay, heads, groups)
     march_sheet(wb, lay, heads, groups, (_annular_march_formulas(lay, i) for i in range(lay.n_rows))
                 if values is None else values)
 
@@ -343,15 +387,20 @@ def _assemble_annular(lay: Layout, scene: Scene, inputs: dict, values, extra_met
     _inputs_sheet(wb, lay, inputs, formulas=formulas,
                   checks=derived_checks(_annular_scalars(lay, None)), accuracy=accuracy)
     _annular_derived_sheet(wb, lay, scene, formulas=formulas)
+    rat = lay.case == "rathole3d"
+    if rat:
+        faces_sheet(wb, lay, None if formulas else values[2])
+        courant_sheet(wb, lay, None if formulas else values[3])
     _arcs_sheet(wb, lay, None if formulas else values[0])
     _annular_march_sheet(wb, lay, None if formulas else values[1])
     _chart_sheet(wb, lay)
     extra = [
         ("steps_per_piece",
          ", ".join(f"{q.name} {k}" for q, k in zip(scene.family.pieces, lay.steps, strict=True))),
-        ("grid_rule", "labels geometric towards t_sing per piece (Derived piece table); psarc: "
-         "psarc.spreadsheets.annular.spreadsheet_scene / spreadsheet_result"),
+        ("grid_rule", RATHOLE_GRID_RULE if rat else "labels geometric towards t_sing per piece "
+         "(Derived piece table); psarc: psarc.spreadsheets.annular.spreadsheet_scene / "
+         "spreadsheet_result"),
     ] + extra_meta
-    _metadata_sheet(wb, lay, extra)
+    _metadata_sheet(wb, lay, extra, scheme=RATHOLE_SCHEME if rat else None)
     wb.calculation.fullCalcOnLoad = True
     return wb

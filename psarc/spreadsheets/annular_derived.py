@@ -18,9 +18,11 @@ from .centred import (
 from .layout import (
     _A,
     _BOLD,
+    COURANT_SAMPLES,
     MARCH_ROW0,
     PIECE_COLUMNS,
     PIECE_UNITS,
+    SAMPLE_ROW0,
     Layout,
     _a,
     _num,
@@ -193,9 +195,11 @@ def _annular_scalars(lay: Layout, scene: Scene | None):
             ("sigma_b_eff_Pa", "Pa", "=T_Pa/k_ratio", v(lambda: sc.T / sc.k_ratio),
              "free-surface value sigma_R' = T/k (sigma_theta = 0, I-6): the flux "
              "B_0 sigma_b' enters cell 0"),
-        ]
+        ] + _rathole_grid_scalars(lay, v)
     rows += grid_scalars(lay, sc, ("=2*PI()", "from one radian to the whole vessel"),
                          "march steps in this layout (fixed; sum over the pieces)")
+    if not ins:
+        rows = _rathole_courant_scalars(lay, sc, rows)
     if ins:
         rows += [
             ("check_friction", "-", '=IF(AND(phi_w_deg<=phi_deg,phi_wi_deg<=phi_deg),"OK",'
@@ -221,8 +225,59 @@ def _annular_scalars(lay: Layout, scene: Scene | None):
              f'{_A(lay.col_B0, lay.last_row - 1)})<=0,"OK",'
              '"B_0 > 0 on the free surface: the prescribed stress needs an ' 'inflow face")',
              v(lambda: "OK"), "free surface an inflow face on every step (I-6)?"),
+            ("check_flux_direction", "-", f"=IF(MAX(March!{_A(lay.col_B0, MARCH_ROW0)}:"
+             f'{_A(lay.col_B0 + lay.n_cells, lay.last_row - 1)})<=0,"OK",'
+             '"B > 0 on a face: the locally implicit update needs every face to carry flux '
+             'towards the wall")', v(lambda: "OK"),
+             "every face carries flux towards the wall on every step (B <= 0, I-11)?"),
         ]
     return rows
+
+
+def _rathole_grid_scalars(lay: Layout, v) -> list:
+    """The rat hole's grid rule (docs/theory-insert.md I-11): the sample counts, the steps below
+    the arrival arc and the checks that the rule applies."""
+    from ..cases.rathole3d import FACE_SAMPLES
+    from .rathole import _col
+
+    b_hat = (f"Faces!{_A(_col('b_hat'), SAMPLE_ROW0)}:"
+             f"{_A(_col('b_hat'), SAMPLE_ROW0 + FACE_SAMPLES)}")
+    return [
+        ("face_samples", "-", FACE_SAMPLES, float(FACE_SAMPLES),
+         "sub-intervals of the crossing-time integral on the top arc (Faces sheet; fixed)"),
+        ("courant_samples", "-", COURANT_SAMPLES, float(COURANT_SAMPLES),
+         "sample arcs of the Courant integral below the arrival arc (Courant sheet; fixed)"),
+        ("n_below_layout", "-", lay.n_below, float(lay.n_below),
+         "steps below the arrival arc of the corner's jump, n_arcs - n_cells (fixed)"),
+        ("check_faces", "-", f'=IF(MAX({b_hat})<0,"OK","b_hat >= 0 on the top arc: a '
+         'characteristic does not move towards the wall")', v(lambda: "OK"),
+         "every characteristic of the top arc moves towards the wall (b_hat < 0)?"),
+        ("check_arrival", "-", f"=IF(Arcs!{_A(3, MARCH_ROW0 + lay.n_cells)}>r_end_m,\"OK\","
+         '"the jump from the top corner reaches the last arc before the wall: no arrival arc, '
+         "which this layout cannot show (psarc.solve('rathole3d') can)\")", v(lambda: "OK"),
+         "the corner's jump reaches the wall above the last arc (arrival arc N)?"),
+    ]
+
+
+def _rathole_courant_scalars(lay: Layout, sc, rows) -> list:
+    """``rows`` with the rat hole's Courant numbers: the largest below the arrival arc (the
+    stability check reads it) and, after it, the largest above (locally implicit there)."""
+    from .rathole import jump_courant, sheet_max_courant
+
+    col = lay.col_summary0 + 6
+    first_below = MARCH_ROW0 + lay.n_cells
+    below = ("max_courant", "-", f"=MAX(March!{_A(col, first_below)}:"
+             f"{_A(col, lay.last_row - 1)})",
+             None if sc is None else sheet_max_courant(sc),
+             "largest Courant number below the arrival arc (explicit there: stable below 1)")
+    above = ("max_courant_jump", "-", f"=MAX(March!{_A(col, MARCH_ROW0)}:"
+             f"{_A(col, first_below - 1)})", None if sc is None else jump_courant(sc),
+             "largest Courant number above the arrival arc (1 in the jump cell; the update is "
+             "locally implicit where it exceeds 1)")
+    out = []
+    for row in rows:
+        out += [below, above] if row[0] == "max_courant" else [row]
+    return out
 
 
 def _annular_piece_rows(lay: Layout):
@@ -285,12 +340,17 @@ def _annular_piece_values(lay: Layout, scene: Scene):
 
 def _annular_derived_sheet(wb: Workbook, lay: Layout, scene: Scene, formulas: bool):
     ws = derived_scalars_sheet(wb, _annular_scalars(lay, scene), formulas)
-    ws.cell(lay.face_row0 - 2, 1, "Faces (f = 0 inner end ... N wall): eta = f/N").font = _BOLD
+    rat = lay.case == "rathole3d"
+    ws.cell(lay.face_row0 - 2, 1, "Faces (f = 0 free surface ... N wall): eta of equal crossing "
+            "time on the top arc (Faces sheet, I-11)" if rat else
+            "Faces (f = 0 inner end ... N wall): eta = f/N").font = _BOLD
     ws.cell(lay.face_row0 - 1, 1, "f [-]").font = _BOLD
     ws.cell(lay.face_row0 - 1, 2, "eta [-]").font = _BOLD
     for f in range(lay.n_cells + 1):
         ws.cell(lay.face_row0 + f, 1, f)
-        if formulas:
+        if formulas and rat:
+            eta = f"=Faces!{_A(4, SAMPLE_ROW0 + f)}"
+        elif formulas:
             eta = f"={_a(1, lay.face_row0 + f)}*(1/n_cells_layout)" if f < lay.n_cells else 1.0
         else:
             eta = float(scene.eta_faces[f])

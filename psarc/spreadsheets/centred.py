@@ -550,7 +550,7 @@ def _chart_sheet(wb: Workbook, lay: Layout):
     ws.print_options.gridLines = False
 
 
-def _metadata_sheet(wb: Workbook, lay: Layout, extra: list):
+def _metadata_sheet(wb: Workbook, lay: Layout, extra: list, scheme: str | None = None):
     from ..cases import get_case as _gc
     ws = wb.create_sheet("metadata")
     rows = [
@@ -561,7 +561,7 @@ def _metadata_sheet(wb: Workbook, lay: Layout, extra: list):
         ("n_cells", lay.n_cells),
         ("n_arcs", lay.n_arcs),
         ("march_rows", lay.n_rows),
-        ("scheme", "explicit conservative upwind march, docs/theory.md section 5 "
+        ("scheme", scheme or "explicit conservative upwind march, docs/theory.md section 5 "
                    "(psarc.solvers.march.explicit_march); one March row per arc, top first"),
         ("physics", "reconstruction of the principal stress arc method of O'Neill (2012) from "
                     "its published description (docs/theory.md); not a copy of the thesis "

@@ -31,7 +31,7 @@ SPREADSHEET_GRID = {
     "wedge2d": {"n_cells": 8, "n_arcs": 135},
     "cone3d": {"n_cells": 8, "n_arcs": 140},
     "insert3d": {"n_cells": 8, "n_arcs": 167},     # steps per piece: ANNULAR_STEPS
-    "rathole3d": {"n_cells": 8, "n_arcs": 60},
+    "rathole3d": {"n_cells": 8, "n_arcs": 28},     # 8 jump-following + 20 equidistributed
 }
 
 
@@ -125,6 +125,30 @@ class Layout:
     @property
     def col_W0(self) -> int:
         return self.col_flux0 + self.n_cells + 1
+
+    # --- rathole3d: the locally implicit update's coefficients (after W) ------------------------
+    @property
+    def col_keep0(self) -> int:
+        return self.col_W0 + self.n_cells
+
+    @property
+    def col_out0(self) -> int:
+        return self.col_keep0 + self.n_cells
+
+    @property
+    def col_imp0(self) -> int:
+        return self.col_out0 + self.n_cells
+
+    @property
+    def march_width(self) -> int:
+        """Columns of the March sheet (rathole3d: with the keep, out and imp blocks)."""
+        last = self.col_imp0 if self.case == "rathole3d" else self.col_W0
+        return last + self.n_cells - 1
+
+    @property
+    def n_below(self) -> int:
+        """rathole3d: steps below the arrival arc of the corner's jump (``n_arcs - N``)."""
+        return self.n_arcs - self.n_cells
 
     def march_row(self, i: int) -> int:
         return MARCH_ROW0 + i
@@ -257,12 +281,31 @@ ANNULAR_CASES = ("insert3d", "rathole3d")
 ANNULAR_SHEETS = ("Inputs", "Derived", "Arcs", "March", "Chart", "metadata")
 
 
+#: The rat hole's sheets: also the crossing-time samples of the top arc (its cell faces) and the
+#: Courant samples below the arrival arc of the corner's jump (its labels there).
+RATHOLE_SHEETS = ("Inputs", "Derived", "Faces", "Courant", "Arcs", "March", "Chart", "metadata")
+
+
+def annular_sheets(case: str) -> tuple:
+    """Sheet names of an annular model."""
+    return RATHOLE_SHEETS if case == "rathole3d" else ANNULAR_SHEETS
+
+
+#: Samples of the rat hole's grid rule (psarc.cases.rathole3d.FACE_SAMPLES sub-intervals of the
+#: crossing time on the top arc; psarc.grid.piece_grid's 120 Courant samples below the arrival).
+COURANT_SAMPLES = 120
+SAMPLE_ROW0 = 3         # Faces, Courant: first data row (row 1 title, row 2 headers)
+
+
 #: Steps per piece of the committed annular models (insert: axis, apex zone, insert; rat hole:
-#: one piece). The labels are geometric towards the label where the piece's arc radius vanishes
-#: (``t_sing``; the apex zone: towards 0), as the Courant number per unit step grows like
-#: ``1/(t - t_sing)``. Their stability limits (friction angles) are generated into
-#: spreadsheets/README.md by tools/build_spreadsheets.py.
-ANNULAR_STEPS = {"insert3d": (70, 32, 65), "rathole3d": (60,)}
+#: one piece). The insert's labels are geometric towards the label where the piece's arc radius
+#: vanishes (``t_sing``; the apex zone: towards 0), as the Courant number per unit step grows
+#: like ``1/(t - t_sing)``; their stability limits (friction angles) are generated into
+#: spreadsheets/README.md by tools/build_spreadsheets.py. The rat hole's follow psarc's own
+#: rule (docs/theory-insert.md I-11): N steps that carry the corner's jump one cell each, then
+#: the rest equidistributing the Courant number (28 = 8 + 20, psarc's automatic count at the
+#: default inputs).
+ANNULAR_STEPS = {"insert3d": (70, 32, 65), "rathole3d": (28,)}
 
 
 PIECE_COLUMNS = ("piece", "kind", "Q0_z_m", "Q0_x_m", "d_z", "d_x", "theta_c_rad", "dn_z", "dn_x",

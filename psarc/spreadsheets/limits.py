@@ -46,7 +46,11 @@ def sheet_grid_result(case: str, **inputs):
     return solve(case, method="explicit", **spreadsheet_inputs(case, **inputs))
 
 
-def _first_of_each_height(wall):
+def _first_of_each_height(wall, skip=None):
+    """Wall heights and normal stresses, the first arc of each height (``skip``: an arc
+    left out)."""
+    if skip is not None:
+        wall = wall.drop(index=wall.index[skip])
     x = wall["x_m"].to_numpy()
     _, first = np.unique(x, return_index=True)
     return x[first], wall["sigma_w_Pa"].to_numpy()[first]
@@ -58,7 +62,9 @@ def sheet_accuracy(case: str, **inputs) -> float:
     .. math:: e = \\max_i |\\sigma_w^{sheet}(x_i) - \\sigma_w^{acc}(x_i)| / \\max |\\sigma_w^{acc}|
 
     over the sheet's wall contacts ``x_i`` (the accurate wall stress interpolated linearly in
-    height; where many arcs meet the wall at one point, the first of them).
+    height; where many arcs meet the wall at one point, the first of them). The rat hole's
+    arrival arc of the jump from the top corner is left out: its wall stress is two-valued
+    there (docs/theory-insert.md I-11, the result's ``meta["jump_arc"]``).
 
     Parameters
     ----------
@@ -79,7 +85,7 @@ def sheet_accuracy(case: str, **inputs) -> float:
     for name in ("n_cells", "n_arcs"):
         params.pop(name, None)
     accurate = solve(case, method="accurate", **params)
-    xs, ss = _first_of_each_height(sheet.wall)
+    xs, ss = _first_of_each_height(sheet.wall, sheet.meta.get("jump_arc"))
     xa, sa = _first_of_each_height(accurate.wall)
     inside = (xs >= xa.min()) & (xs <= xa.max())
     diff = np.abs(ss[inside] - np.interp(xs[inside], xa, sa))
@@ -103,10 +109,12 @@ def accuracy_text(case: str, error: float, n_cells: int, n_arcs: int) -> str:
     str
         One sentence.
     """
+    jump = (" (the arrival arc of the jump from the top corner left out: the wall stress is "
+            "two-valued there)") if case == "rathole3d" else ""
     return (f"the wall normal stress of this {n_cells}-cell x {n_arcs}-step grid differs from "
             f"psarc's accurate solver (psarc.solve('{case}', method='accurate')) by up to "
-            f"{100.0 * error:.2g} % of its peak (computed when the workbook was built); a finer "
-            "grid (formula_workbook with more n_cells and n_arcs) is closer")
+            f"{100.0 * error:.2g} % of its peak{jump} (computed when the workbook was built); a "
+            "finer grid (formula_workbook with more n_cells and n_arcs) is closer")
 
 
 def stability_limit(case: str, name: str, lo: float, hi: float, tol: float = 0.01,
@@ -133,7 +141,7 @@ def stability_limit(case: str, name: str, lo: float, hi: float, tol: float = 0.0
     """
     from ..grid import check_courant  # noqa: F401  (the owner of the rule: Courant <= 1)
     from .annular import spreadsheet_scene
-    from .centred import _max_courant
+    from .rathole import sheet_max_courant
 
     def stable(v):
         kw = {**inputs, name: v}
@@ -143,7 +151,7 @@ def stability_limit(case: str, name: str, lo: float, hi: float, tol: float = 0.0
             from ..cases import get_case
 
             scene = get_case(case).build_scene(spreadsheet_inputs(case, **kw))
-        return _max_courant(scene) <= 1.0
+        return sheet_max_courant(scene) <= 1.0
 
     if not stable(lo):
         raise ValueError(f"{name}={lo} must give a stable sheet for {case!r} (the lower end of "

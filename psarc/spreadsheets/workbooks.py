@@ -48,6 +48,7 @@ from .layout import (
     write_key_values,
 )
 from .presentation import print_setup
+from .rathole import courant_values, faces_values, sheet_max_courant
 
 
 def layout_for(case: str, n_cells: int, n_arcs: int, steps=None) -> Layout:
@@ -317,7 +318,7 @@ def _annular_formula_workbook(case: str, inputs: dict, text: str | None = None) 
     inputs = dict(inputs)
     steps = tuple(inputs.pop("steps", ANNULAR_STEPS[case]))
     scene = spreadsheet_scene(case, steps=steps, **inputs)
-    nu = _max_courant(scene)
+    nu = sheet_max_courant(scene)
     if nu > 1.0 + 1e-12:
         raise ValueError(
             f"steps={steps} make the explicit march of the spreadsheet unstable (largest "
@@ -336,6 +337,8 @@ def _annular_result_workbook(result) -> Workbook:
     n = scene.n_cells
     sigma_eff = (result.field["sigma_R_Pa"].to_numpy() + scene.T).reshape(scene.r.size, n)
     values = (_arcs_values(lay, scene), _annular_march_values(lay, scene, sigma_eff, result.wall))
+    if result.case == "rathole3d":
+        values += (faces_values(lay, scene), courant_values(lay, scene))
     inputs = dict(result.inputs)
     inputs["n_arcs"] = scene.r.size - 1
     extra = _export_notes(result)
