@@ -19,6 +19,7 @@ Formulas when building the model, a result's numbers for the export (same cells)
 from __future__ import annotations
 
 import numpy as np
+from openpyxl.styles import Alignment
 
 from ..cases.rathole3d import FACE_SAMPLES
 from ..grid import unit_courant
@@ -38,17 +39,26 @@ from .layout import (
 )
 from .presentation import fit_widths, number_formats, print_setup
 
-FACE_HEADS = ("f [-]", "X = f C_M / N [m]", "sample p (C_p <= X)", "eta [-]")
-FACE_SAMPLE_HEADS = ("k [-]", "eta_k [-]", "theta [rad]", "dz/dt [-]", "dx/dt [-]", "h [-]",
+FACE_HEADS = ("f", "X = f C_M / N [m]", "sample p (C_p <= X)", "eta [-]")
+FACE_SAMPLE_HEADS = ("k", "eta_k [-]", "theta [rad]", "dz/dt [-]", "dx/dt [-]", "h [-]",
                      "m [-]", "b_hat [-]", "w [m]", "C [m]")
 FACE_SAMPLE_COL0 = len(FACE_HEADS) + 2          # F: one blank column between the two tables
 
-COURANT_HEADS = ("s [-]", "t_s [m]", "c(t_s) [1/m]", "integral of c [-]")
-LABEL_HEADS = ("k [-]", "X_k = k I / n_below [-]", "sample p (I_p <= X)", "t [m]")
+COURANT_HEADS = ("s", "t_s [m]", "c(t_s) [1/m]", "integral of c [-]")
+LABEL_HEADS = ("k", "X_k = k I / n_below [-]", "sample p (I_p <= X)", "t [m]")
 LABEL_COL0 = len(COURANT_HEADS) + 2             # F
 ARC_SCALAR_HEADS = ("r [m]", "rhs_z [m]", "rhs_x [m]", "R [m]", "C_z [m]", "dR/dt [-]",
                     "dC_z/dt [-]", "dC_x/dt [-]")
 HELPER_COL0 = LABEL_COL0 + len(LABEL_HEADS) + 1  # K: the sample arcs (on screen, not printed)
+
+
+def _title(ws, text: str, width: int, lines: int) -> None:
+    """Row 1: ``text`` across the printed columns, wrapped on ``lines`` lines."""
+    c = ws.cell(1, 1, text)
+    c.font = _BOLD
+    c.alignment = Alignment(wrap_text=True, vertical="top")
+    ws.merge_cells(start_row=1, start_column=1, end_row=1, end_column=width)
+    ws.row_dimensions[1].height = 13.0 * lines + 2.0
 
 
 def _col(name: str) -> int:
@@ -130,10 +140,12 @@ def faces_values(lay: Layout, scene: Scene):
 def faces_sheet(wb, lay: Layout, values=None) -> None:
     """The Faces sheet (formulas, or ``values`` from :func:`faces_values`)."""
     ws = wb.create_sheet("Faces")
-    ws.cell(1, 1, "Cell faces of equal crossing time of the characteristics on the top arc "
-            "(docs/theory-insert.md I-11): w = R (theta_w - theta_a) cos theta / (-b_hat) at "
-            "M + 1 samples (right), cumulative trapezoid C, faces eta_j where C = j C_M / N "
-            "(linear interpolation, left)").font = _BOLD
+    _title(ws, "Cell faces of equal crossing time of the characteristics on the top arc "
+           "(docs/theory-insert.md I-11): w = R (theta_w - theta_a) cos theta / (-b_hat) at "
+           "M + 1 = face_samples + 1 samples (columns F-O, on screen), its cumulative "
+           "trapezoid C, and the faces eta_f where C = f C_M / N (linear interpolation between "
+           "the samples p and p + 1: MATCH, INDEX); the Derived face table reads eta.",
+           len(FACE_HEADS), 8)
     heads = list(FACE_HEADS) + [None] + list(FACE_SAMPLE_HEADS)
     for col, head in enumerate(heads, start=1):
         if head:
@@ -269,11 +281,13 @@ def courant_sheet(wb, lay: Layout, values=None) -> None:
     """The Courant sheet (formulas, or ``values`` from :func:`courant_values`)."""
     n = lay.n_cells
     ws = wb.create_sheet("Courant")
-    ws.cell(1, 1, "Labels below the arrival arc of the corner's jump (docs/theory-insert.md "
-            "I-11, psarc.grid.piece_grid): the largest Courant number per unit step c on 120 "
-            "sample arcs t_s (geometric towards the outlet edge r_o), its integral by the "
-            "trapezoidal rule, labels of equal integral (linear interpolation); right: the "
-            "sample arcs").font = _BOLD
+    _title(ws, "Labels below the arrival arc N of the jump from the top corner "
+           "(docs/theory-insert.md I-11, psarc.grid.piece_grid): the largest Courant number "
+           "per unit step c on 120 sample arcs t_s from the arrival arc to the last arc "
+           "(geometric towards the outlet edge r_o; the arcs themselves in columns K on, on "
+           "screen), its integral I by the trapezoidal rule, and the n_below labels of equal "
+           "integral (linear interpolation: MATCH, INDEX), which Arcs!C reads.",
+           LABEL_COL0 + len(LABEL_HEADS) - 1, 3)
     heads = (list(COURANT_HEADS) + [None] + list(LABEL_HEADS) + [None] + _helper_heads(n))
     for col, head in enumerate(heads, start=1):
         if head:
@@ -365,6 +379,8 @@ def march_heads(lay: Layout, heads: list, groups: dict) -> None:
     groups[lay.col_keep0] = "keep = max(0, A - D), D = dt (-B_j+1): content that stays"
     groups[lay.col_out0] = "out = min(D, A): old content leaving through face j+1"
     groups[lay.col_imp0] = "imp = max(0, D - A): outflow taken from the new value (nu > 1)"
+    groups[lay.col_sigma0] = ("effective radial stress per cell (free surface to wall; locally "
+                              "implicit update, I-11)")
 
 
 def sheet_max_courant(scene: Scene) -> float:
