@@ -183,6 +183,7 @@ def test_rathole_sheet_grid_is_psarc_own_grid_rule():
     default inputs its 8 x 28 grid is psarc's own automatic grid; the first N steps give the
     jump cell (cell i in step i) the Courant number 1, the rest at most 1; and the faces are of
     equal crossing time on the top arc."""
+    from psarc.cases.rathole3d import jump_arc
     from psarc.scene import coefficients
     from psarc.solve import build_scene
     from psarc.solvers.march import courant_numbers
@@ -197,7 +198,7 @@ def test_rathole_sheet_grid_is_psarc_own_grid_rule():
     np.testing.assert_allclose(nu[np.arange(n), np.arange(n)], 1.0, rtol=0, atol=1e-12)
     assert 1.0 < nu[:n].max() < 1.1 and nu[n:].max() <= 0.8      # implicit above, explicit below
     res = spreadsheet_result("rathole3d")
-    assert res.meta["jump_arc"] == n and res.meta["max_courant"] == nu.max()
+    assert jump_arc(res.scene) == n and res.meta["max_courant"] == nu.max()
     # another input: the same rule with n_arcs - n_cells steps below the arrival arc
     other = spreadsheet_scene("rathole3d", phi_w_deg=15.0)
     assert other.r.size == scene.r.size and sheet_max_courant(other) <= 1.0

@@ -64,7 +64,7 @@ def sheet_accuracy(case: str, **inputs) -> float:
     over the sheet's wall contacts ``x_i`` (the accurate wall stress interpolated linearly in
     height; where many arcs meet the wall at one point, the first of them). The rat hole's
     arrival arc of the jump from the top corner is left out: its wall stress is two-valued
-    there (docs/theory-insert.md I-11, the result's ``meta["jump_arc"]``).
+    there (docs/theory-insert.md I-11, :func:`psarc.cases.rathole3d.jump_arc`).
 
     Parameters
     ----------
@@ -85,7 +85,11 @@ def sheet_accuracy(case: str, **inputs) -> float:
     for name in ("n_cells", "n_arcs"):
         params.pop(name, None)
     accurate = solve(case, method="accurate", **params)
-    xs, ss = _first_of_each_height(sheet.wall, sheet.meta.get("jump_arc"))
+    skip = None
+    if case == "rathole3d":
+        from ..cases.rathole3d import jump_arc
+        skip = jump_arc(sheet.scene)
+    xs, ss = _first_of_each_height(sheet.wall, skip)
     xa, sa = _first_of_each_height(accurate.wall)
     inside = (xs >= xa.min()) & (xs <= xa.max())
     diff = np.abs(ss[inside] - np.interp(xs[inside], xa, sa))

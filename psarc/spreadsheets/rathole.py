@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from openpyxl.styles import Alignment
 
-from ..cases.rathole3d import FACE_SAMPLES
+from ..cases.rathole3d import FACE_SAMPLES, jump_arc
 from ..grid import unit_courant
 from ..scene import Scene, coefficients
 from ..solvers.march import courant_numbers
@@ -389,10 +389,8 @@ def sheet_max_courant(scene: Scene) -> float:
     locally implicit), every step otherwise. [-]"""
     A, B, _, dr = coefficients(scene)
     nu = np.max(courant_numbers(A[:-1], B, dr[:, None]), axis=1)
-    n = scene.n_cells
-    if scene.inner_sigma_eff is not None and scene.r.size > n + 1:
-        return float(np.max(nu[n:]))
-    return float(np.max(nu))
+    arrival = jump_arc(scene) if scene.case == "rathole3d" else None
+    return float(np.max(nu if arrival is None else nu[arrival:]))
 
 
 def jump_courant(scene: Scene) -> float:
