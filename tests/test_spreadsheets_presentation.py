@@ -158,12 +158,18 @@ def test_bad_inputs_are_flagged_after_a_libreoffice_recalculation(tmp_path):
     insert = shutil.copyfile(SHEETS_DIR / "insert3d.xlsx", src / "insert3d.xlsx")
     cases["insert_unstable"] = set_input(insert, src / "insert_unstable.xlsx", "phi_wi_deg",
                                          29.0)
-    outs = recalculate([base, insert, *cases.values()], tmp_path / "out")
+    # the rat hole: a cut-off closer to the outlet edge needs more steps below the arrival arc
+    # (psarc's automatic count 49 for the 28 of the sheet: Courant number above 1 there)
+    rathole = shutil.copyfile(SHEETS_DIR / "rathole3d.xlsx", src / "rathole3d.xlsx")
+    cases["rathole_unstable"] = set_input(rathole, src / "rathole_unstable.xlsx", "apex_cutoff",
+                                          1e-5)
+    outs = recalculate([base, insert, rathole, *cases.values()], tmp_path / "out")
     ok = _inputs_values(outs[0])
     assert ok["status"] == "OK" and set(ok["check"].values()) == {"OK"}
     assert ok["chart"] == "status: OK"
     assert _inputs_values(outs[1])["status"] == "OK"
-    got = {name: _inputs_values(p) for name, p in zip(cases, outs[2:], strict=True)}
+    assert _inputs_values(outs[2])["status"] == "OK"
+    got = {name: _inputs_values(p) for name, p in zip(cases, outs[3:], strict=True)}
     expect = {"pasive": "state", "trailing": "state", "spacing": "spacing", "rho": "rho_kg_m3",
               "phi_w": "phi_w_deg", "J": "J"}
     for name, param in expect.items():
@@ -174,7 +180,7 @@ def test_bad_inputs_are_flagged_after_a_libreoffice_recalculation(tmp_path):
         assert g["chart"] == "status: " + g["status"]
     assert "must be in (0, inf) kg/m3" in got["rho"]["check"]["rho_kg_m3"]
     assert "must not exceed phi_deg" in got["phi_w"]["check"]["phi_w_deg"]
-    for name in ("unstable", "insert_unstable"):  # valid inputs, unstable march
+    for name in ("unstable", "insert_unstable", "rathole_unstable"):  # valid, unstable march
         g = got[name]
         assert set(g["check"].values()) == {"OK"}, g["check"]
         assert g["status"].startswith("CHECK FAILED: UNSTABLE"), g["status"]
