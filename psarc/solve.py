@@ -32,7 +32,12 @@ from .result import (
 from .scene import Scene, SceneLike, check_stresses, coefficients
 from .similarity import apex_meta
 from .solvers.characteristics import DEFAULT_NODES, solve_characteristics
-from .solvers.march import courant_numbers, explicit_march, explicit_march_inner
+from .solvers.march import (
+    courant_numbers,
+    explicit_march,
+    explicit_march_inner,
+    locally_implicit_march,
+)
 from .solvers.spectral import DEFAULT_MODES, solve_accurate
 from .vessel import solve_vessel_accurate, solve_vessel_explicit
 
@@ -235,7 +240,10 @@ def solve_accurate_result(scene: Scene, n_modes: int | None = None) -> Result:
 
 # ---- annular families (insert, rat hole) -------------------------------------------------------
 def march_annular(scene: Scene, inner_sigma_eff=None):
-    """Explicit march of an annular scene (:func:`psarc.solvers.march.explicit_march_inner`).
+    """Explicit march of an annular scene (:func:`psarc.solvers.march.explicit_march_inner`);
+    with a prescribed inner stress (a rat hole) the locally implicit upwind march
+    (:func:`psarc.solvers.march.locally_implicit_march`: the same update where the Courant
+    number is at most 1, docs/theory-insert.md I-11).
 
     Returns ``sigma, wall_flux, inner_flux, A, B, W, dr``; the fluxes ``dr B sigma`` through
     the wall face and the inner face of each step [N/rad].
@@ -248,7 +256,8 @@ def march_annular(scene: Scene, inner_sigma_eff=None):
         Prescribed effective radial stress on the inner boundary (a rat hole's ``T / k``). [Pa]
     """
     A, B, W, dr = coefficients(scene)
-    sigma, wall_flux, inner_flux = explicit_march_inner(
+    march = explicit_march_inner if inner_sigma_eff is None else locally_implicit_march
+    sigma, wall_flux, inner_flux = march(
         A, B, W, dr, np.full(scene.n_cells, scene.sigma_top_eff), inner_sigma_eff)
     return sigma, wall_flux, inner_flux, A, B, W, dr
 

@@ -95,12 +95,14 @@ CASE_STATES = [(case, state) for case, mod in psarc.CASES.items()
                for state in next(p.choices for p in mod.PARAMS if p.name == "state")]
 
 
-@pytest.mark.parametrize("case, state", CASE_STATES)
+@pytest.mark.parametrize("case, state", [cs for cs in CASE_STATES if cs[0] != "rathole3d"])
 @pytest.mark.parametrize("n_cells", ["fewest", 17])
 def test_default_grid_inside_limit(case, state, n_cells):
     """The automatic grid keeps the largest Courant number at or below the 0.9
     target (so below the limit 1) for every case, state and cell count (the fewest cells a case
-    accepts, at least 3, and 17)."""
+    accepts, at least 3, and 17). Not the rat hole: its grid puts the cell that the corner's
+    jump crosses at Courant number 1 and its march is stable above 1
+    (tests/test_rathole_march.py)."""
     if n_cells == "fewest":
         n_cells = max(3, next(p.lo for p in psarc.CASES[case].PARAMS if p.name == "n_cells"))
     res = psarc.solve(case, state=state, n_cells=n_cells, **required_inputs(case))

@@ -17,9 +17,10 @@ import numpy as np
 from .. import material as mat
 from ..annular import rathole_family
 from ..geometry import turning_angle
-from ..grid import family_grid
+from ..grid import MIN_PIECE_STEPS, check_cost, piece_grid
 from ..params import ANNULAR_GRID_PARAMS, select
 from ..scene import Scene
+from ..solvers.march import courant_numbers
 
 NAME = "rathole3d"
 TITLE = "3D (axisymmetric) cone hopper with a conical rat hole"
@@ -99,12 +100,167 @@ def build_scene(p):
     fam = rathole_family(
         alpha, psi_w, p["outlet_half_width_m"], rathole_half_angle(p), r_top, r_end
     )
-    eta_faces = np.linspace(0.0, 1.0, p["n_cells"] + 1)
-    t = family_grid(fam, eta_faces, k, p["n_arcs"], singular_labels=[r_o])
+    # faces of equal crossing time, steps that keep the corner's jump on a face (I-11)
+    eta_faces = equal_time_faces(fam, k, r_top, p["n_cells"])
+    t = jump_grid(fam, eta_faces, k, r_o, p["n_arcs"])
     # the traction-free surface: sigma_theta = 0, so sigma_R' = T / k (docs/theory-insert.md I-6)
     return Scene(case=NAME, family=fam, r=t, eta_faces=eta_faces, J=J, k_ratio=k, beta=beta, T=T,
                  gamma=p["rho_kg_m3"] * p["g"], sigma_top_eff=p["surcharge_Pa"] + T, state=state,
                  inputs=dict(p), inner="rathole", inner_sigma_eff=T / k)
+
+
+FACE_SAMPLES = 2000   # sub-intervals of the crossing-time integral on the top arc
+
+
+def equal_time_faces(family, k_ratio, r_top, n_cells, n_samples=FACE_SAMPLES):
+    r"""Cell faces of equal crossing time of the characteristics on the top arc. [-]
+
+    .. math:: w(\eta) = \frac{R\,(\theta_w - \theta_a)\cos\theta(\eta)}{-\hat b(\eta)},
+        \qquad \int_0^{\eta_j} w\,d\eta = \frac{j}{N}\int_0^1 w\,d\eta
+
+    (``a / (-b)`` of docs/theory-insert.md I-11: the ``z`` of both cancels), the integral by the
+    trapezoidal rule on ``n_samples`` equal sub-intervals, its inverse by linear interpolation.
+
+    Parameters
+    ----------
+    family : psarc.annular.AnnularFamily
+        The rat hole's arc family.
+    k_ratio : float
+        ``sigma_theta' / sigma_R'``. [-]
+    r_top : float
+        Label of the top arc. [m]
+    n_cells : int
+        Number of cells ``N``. [-]
+    n_samples : int
+        Sub-intervals of the integral. [-]
+
+    Returns
+    -------
+    numpy.ndarray
+        ``N + 1`` faces from 0 to 1. [-]
+
+    Raises
+    ------
+    ValueError
+        A characteristic of the top arc does not move towards the wall (``b_hat >= 0``).
+    """
+    eta = np.linspace(0.0, 1.0, n_samples + 1)
+    p, _ = family.arcs(np.array([r_top]))
+    R, th_a = float(p[0, 2]), float(p[0, 3])
+    b_hat = family.flux_coefficient_2d(np.array([r_top]), eta, k_ratio)[0]
+    if not np.all(b_hat < 0.0):
+        raise ValueError("the rat hole's characteristics must all move towards the wall on the "
+                         f"top arc (b_hat < 0); got b_hat up to {float(np.max(b_hat)):.3g}")
+    w = R * (family.theta_w - th_a) * np.cos(th_a + eta * (family.theta_w - th_a)) / -b_hat
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * (w[1:] + w[:-1]) / n_samples)])
+    faces = np.interp(np.arange(n_cells + 1) * (cum[-1] / n_cells), cum, eta)
+    faces[0], faces[-1] = 0.0, 1.0
+    return faces
+
+
+def _arc_coefficients(family, t, eta_faces, k_ratio):
+    """``A`` (cells) and ``B`` (faces) of the one arc ``t``."""
+    r = np.array([t])
+    return family.projected_area(r, eta_faces)[0], family.flux_coefficient(r, eta_faces, k_ratio)[0]
+
+
+def jump_grid(family, eta_faces, k_ratio, r_o, n_arcs=None):
+    r"""March labels that keep the jump from the top corner on a cell face.
+
+    The corner characteristic (top arc against the free surface) carries a jump of the stress.
+    Step ``i`` gives the cell it crosses, cell ``i``, the Courant number 1,
+
+    .. math:: t_{i+1} = t_i - \frac{A_i(t_i)}{-B_{i+1}(t_i)}, \qquad i = 0 \dots N - 1,
+
+    so that the jump is on face ``i`` at arc ``i`` and on the wall face at arc ``N``, the
+    arrival arc. Below it, :func:`psarc.grid.piece_grid` from the arrival arc to the last arc
+    (Courant numbers equidistributed, 0.8 each); a given ``n_arcs`` is the total number of
+    steps. If those labels reach the last arc before the wall (no arrival: the wall sees no
+    jump), the grid is :func:`psarc.grid.piece_grid` from the top arc (docs/theory-insert.md
+    I-11).
+
+    Parameters
+    ----------
+    family : psarc.annular.AnnularFamily
+        The rat hole's arc family (one line piece).
+    eta_faces : ndarray
+        Cell faces (:func:`equal_time_faces`). [-]
+    k_ratio : float
+        ``sigma_theta' / sigma_R'``. [-]
+    r_o : float
+        Label of the outlet edge, where the Courant number per unit step grows without
+        bound. [m]
+    n_arcs : int, optional
+        Total number of steps; default automatic.
+
+    Returns
+    -------
+    numpy.ndarray
+        March labels, top down. [m]
+
+    Raises
+    ------
+    ValueError
+        ``n_arcs`` leaves no step below the arrival arc or makes those steps unstable (largest
+        Courant number above 1).
+    """
+    piece = family.pieces[0]
+    n = eta_faces.size - 1
+    if n_arcs is not None:   # before the arcs: a given grid too large for memory
+        check_cost(n_arcs, n)
+    t = [float(piece.t_hi)]
+    r_end = float(piece.t_lo)
+    for i in range(n):
+        A, B = _arc_coefficients(family, t[-1], eta_faces, k_ratio)
+        t.append(t[-1] - A[i] / -B[i + 1])
+        if t[-1] <= r_end:   # no arrival: the corner characteristic leaves through the last
+            t = t[:1]        # arc, the wall sees no jump; equidistributed steps from the top
+            break
+    n = len(t) - 1
+    _, integral = piece_grid(family, t[-1], r_end, r_o, eta_faces, k_ratio, n_steps=1)
+    auto = n + max(MIN_PIECE_STEPS, math.ceil(integral / 0.8))
+    check_cost(auto if n_arcs is None else n_arcs, eta_faces.size - 1,
+               what="the stable grid needs" if n_arcs is None else "the grid has")
+    n_below = auto - n if n_arcs is None else n_arcs - n
+    below, _ = piece_grid(family, t[-1], r_end, r_o, eta_faces, k_ratio,
+                          n_steps=max(n_below, 1))
+    if n_arcs is not None:
+        A = family.projected_area(below, eta_faces)
+        B = family.flux_coefficient(below[:-1], eta_faces, k_ratio)
+        nu = float(np.max(courant_numbers(A[:-1], B, (below[:-1] - below[1:])[:, None])))
+        if n_below < 1 or nu > 1.0 + 1e-12:
+            raise ValueError(
+                f"n_arcs={n_arcs} makes the explicit march unstable (the jump-following grid "
+                f"takes {n} steps to the arrival of the corner characteristic, and the rest must "
+                f"keep the Courant number at most 1); use n_arcs={auto} or n_arcs=None "
+                "(automatic)")
+    return np.concatenate([t, below[1:]])
+
+
+def jump_arc(scene: Scene):
+    """Index of the arrival arc of the jump from the top corner on a grid of :func:`jump_grid`
+    (docs/theory-insert.md I-11); ``None`` if the labels reach the last arc first, or if the
+    grid does not follow the jump (cell ``i`` of step ``i`` not at Courant number 1).
+
+    Parameters
+    ----------
+    scene : psarc.scene.Scene
+        A rat-hole scene.
+
+    Returns
+    -------
+    int or None
+        Index of the arc whose wall face the jump reaches. [-]
+    """
+    n, t = scene.n_cells, scene.r
+    if t.size <= n + 1:
+        return None
+    fam, ef = scene.family, scene.eta_faces
+    A = fam.projected_area(t[:n], ef)
+    B = fam.flux_coefficient(t[:n], ef, scene.k_ratio)
+    i = np.arange(n)
+    nu = (t[:n] - t[1:n + 1]) * -B[i, i + 1] / A[i, i]
+    return n if np.all(np.abs(nu - 1.0) <= 1e-9) else None
 
 
 def free_surface_stress(scene: Scene) -> float:

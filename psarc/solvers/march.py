@@ -14,6 +14,10 @@ For each step ``i -> i+1`` (arc ``r_i`` to the arc below it, step ``dr_i = r_i -
 
 ``A`` are the projected cell areas, ``B`` the side-flux coefficients at the faces (evaluated on
 the upper arc ``r_i``), ``W`` the exact weight of each cell between the two arcs.
+
+:func:`locally_implicit_march` (the rat hole, whose grid puts the cell that the corner's jump
+crosses at Courant number 1 and others slightly above) is the same update where the Courant
+number is at most 1, and takes the outflow beyond a cell's content from its new value above 1.
 """
 from __future__ import annotations
 
@@ -154,3 +158,79 @@ def explicit_march_inner(A, B, W, dr, sigma_top, inner_sigma_eff=None):
     else:
         inner_flux = dr * b_inner * np.where(b_inner > 0.0, sigma[:-1, 0], 0.0)
     return sigma, wall_flux, inner_flux
+
+
+def locally_implicit_march(A, B, W, dr, sigma_top, inner_sigma_eff=None):
+    r"""Upwind march of a family whose faces all carry flux towards the wall (``B <= 0``),
+    explicit where the Courant number is at most 1 and minimally implicit where it exceeds 1.
+
+    Per step, with ``D_j = dr (-B_{j+1})`` (Courant number ``nu_j = D_j / A_j``), sweeping from
+    the inner face to the wall:
+
+    .. math::
+        \sigma_j' = \frac{\max(0, A_j - D_j)\,\sigma_j + \Phi_j + W_j}{A'_j + \max(0, D_j - A_j)},
+        \qquad \Phi_{j+1} = \min(D_j, A_j)\,\sigma_j + \max(0, D_j - A_j)\,\sigma_j'
+
+    (``Phi_j`` the force entering cell ``j`` through face ``j`` over the step, ``Phi_0 =
+    dr (-B_0) sigma_b``). Where ``nu_j <= 1`` this is :func:`explicit_march`'s update; above 1
+    it is the theta-scheme with ``theta = 1 - 1/nu_j``, the smallest implicit part that keeps
+    every coefficient non-negative: conservative, monotone and stable at any Courant number,
+    and at ``nu_j = 1`` exactly the whole old content leaves the cell (a jump on a face moves
+    one cell without smearing; docs/theory-insert.md I-11).
+
+    Parameters
+    ----------
+    A : ndarray, shape (n_rows, N)
+        Projected area of each cell on each arc. [m2/rad]
+    B : ndarray, shape (n_rows - 1, N + 1)
+        Side-flux coefficients at the faces, on the upper arc of each step; all <= 0. [m]
+    W : ndarray, shape (n_rows - 1, N)
+        Weight of each cell between the arcs of each step. [N/rad]
+    dr : ndarray, shape (n_rows - 1,)
+        Step lengths, positive going down. [m]
+    sigma_top : ndarray, shape (N,)
+        Effective radial stress on the first arc. [Pa]
+    inner_sigma_eff : float, optional
+        Prescribed effective radial stress on the inner face (a rat hole's ``T / k``); none:
+        the inner face carries no flux. [Pa]
+
+    Returns
+    -------
+    sigma : ndarray, shape (n_rows, N)
+        Effective radial stress at every cell of every arc. [Pa]
+    wall_flux, inner_flux : ndarray, shape (n_rows - 1,)
+        Flux ``dr B sigma`` through the wall face and the inner face of each step. [N/rad]
+
+    Raises
+    ------
+    ValueError
+        A face with ``B > 0`` (flux towards the inner face).
+    """
+    if np.any(B > 0.0):
+        raise ValueError("the locally implicit march needs every face to carry flux towards the "
+                         f"wall (B <= 0); got B up to {float(np.max(B)):.3g} m")
+    n_rows, n = A.shape
+    sb = 0.0 if inner_sigma_eff is None else float(inner_sigma_eff)
+    D = dr[:, None] * -B[:, 1:]
+    keep = np.maximum(0.0, A[:-1] - D)
+    out = np.minimum(D, A[:-1])
+    imp = np.maximum(0.0, D - A[:-1])
+    den = A[1:] + imp
+    phi0 = dr * -B[:, 0] * sb
+    sigma = np.empty((n_rows, n))
+    sigma[0] = sigma_top
+    wall_flux = np.empty(n_rows - 1)
+    for i in range(n_rows - 1):
+        s = sigma[i]
+        base = keep[i] * s + W[i]
+        phi = np.empty(n + 1)
+        phi[0] = phi0[i]
+        phi[1:] = out[i] * s                  # final where the cell is explicit (imp = 0)
+        implicit = np.flatnonzero(imp[i] > 0.0).tolist()
+        if implicit:                          # the implicit cells, in sweep order
+            o, g, b, d = out[i], imp[i], base, den[i]
+            for j in implicit:
+                phi[j + 1] = o[j] * s[j] + g[j] * (b[j] + phi[j]) / d[j]
+        sigma[i + 1] = (base + phi[:-1]) / den[i]
+        wall_flux[i] = -phi[n]
+    return sigma, wall_flux, -phi0
