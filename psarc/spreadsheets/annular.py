@@ -24,7 +24,6 @@ from .annular_derived import (
     _annular_derived_sheet,
     _annular_scalars,
     _eta_ref,
-    _piece_ref,
     annular_labels,
     annular_t_sing,
 )
@@ -53,6 +52,7 @@ from .layout import (
     _arc_col,
     _arc_width,
     _label_piece,
+    _piece_ref,
     _row_pieces,
     spreadsheet_inputs,
     write_arc_rows,

@@ -374,9 +374,5 @@ def _annular_derived_sheet(wb: Workbook, lay: Layout, scene: Scene, formulas: bo
 
 
 # ---- Arcs sheet -------------------------------------------------------------------------------
-def _piece_ref(lay, p, name):
-    return "Derived!" + _A(PIECE_COLUMNS.index(name) + 1, lay.piece_row0 + p - 1)
-
-
 def _eta_ref(lay, f):
     return "Derived!" + _A(2, lay.face_row0 + f)

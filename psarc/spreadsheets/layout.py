@@ -384,6 +384,11 @@ def _arc_col(lay, name, k=None) -> int:
     raise KeyError(name)
 
 
+def _piece_ref(lay, p, name):
+    """Derived piece table: the absolute address of column ``name`` of piece ``p`` (1-based)."""
+    return "Derived!" + _A(PIECE_COLUMNS.index(name) + 1, lay.piece_row0 + p - 1)
+
+
 def _arc_width(lay) -> int:
     return (
         len(ARC_SCALARS)

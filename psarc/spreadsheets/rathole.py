@@ -25,7 +25,6 @@ from ..cases.rathole3d import FACE_SAMPLES, jump_arc
 from ..grid import unit_courant
 from ..scene import Scene, coefficients
 from ..solvers.march import courant_numbers
-from .annular_derived import _piece_ref
 from .layout import (
     _A,
     _BOLD,
@@ -36,6 +35,7 @@ from .layout import (
     _a,
     _arc_col,
     _num,
+    _piece_ref,
 )
 from .presentation import fit_widths, number_formats, print_setup
 
