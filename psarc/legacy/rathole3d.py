@@ -1,7 +1,7 @@
 """Line-for-line port of ``legacy_qb64/rathole3d.bas`` (3D cone hopper with a conical rat hole).
 
-One function per labelled block of the program (INPUTS, MATERIAL, GEOMETRY, ARCSOLVE, ARCRESID,
-SOLVE3, ARCFACES, GRID, COEFFS, MARCH, RESULTS) and per FUNCTION, with the program's variable
+One function per labelled block of the program (INPUTS, MATERIAL, GEOMETRY, FACES, ARCSOLVE,
+ARCRESID, SOLVE3, ARCFACES, GRID, COEFFS, MARCH, RESULTS) and per FUNCTION, with the program's variable
 names, loop order and order of arithmetic. ``V`` holds the program's module-level variables (a
 string ``X$`` is ``V.X_``); arrays keep the program's index ranges (cells 1..NC, faces 0..NC,
 arcs 0..NA). Every block is tagged with the lines of the .bas it mirrors;
@@ -22,9 +22,9 @@ from ._qbasic import (INT, STR, VAL, Answers, AnswersError, LegacyInputError, Pr
                       zeros, zeros2, is_absolute_name, startdir)
 
 BAS_FILE = "rathole3d.bas"
-BAS_SHA256 = "dc010d827cefb61477c1f25768a353384a485607664a4d5f4ba1f0e1ffd5144d"
+BAS_SHA256 = "b4f8a1d38cd3ebe9f6fd3f85658565aba58462f6a602803fbdb8ab3afff677a7"
 
-# BAS L12-L15: program constants
+# BAS L14-L17: program constants
 CASENAME = "rathole3d"
 OUTNAME = "rathole3d.out"
 PROGTITLE = "3D (axisymmetric) cone hopper with a conical rat hole"
@@ -54,7 +54,7 @@ PROMPT_TEXTS = (
 
 
 def ARGS(V, ANSNAME="", OUTPATH=""):
-    # BAS L380-L391 (ARGS): the command line [answers file [output file]]
+    # BAS L436-L447 (ARGS): the command line [answers file [output file]]
     # BAS: ANSNAME$ = COMMAND$(1): OUTPATH$ = COMMAND$(2)
     V.ANSNAME_, V.OUTPATH_, V.ANSFILE = ANSNAME, OUTPATH, 0
     # BAS: IF OUTPATH$ = "" THEN OUTPATH$ = OUTNAME$
@@ -74,13 +74,13 @@ def ARGS(V, ANSNAME="", OUTPATH=""):
 
 
 def FULLPATH(V):
-    # BAS L393-L396 (FULLPATH): a relative name from _STARTDIR$ (QB64 runs in the exe's folder)
+    # BAS L449-L452 (FULLPATH): a relative name from _STARTDIR$ (QB64 runs in the exe's folder)
     if not is_absolute_name(V.PN_):
         V.PN_ = startdir() + V.PN_
 
 
 def ASK(V, ANS, PR):
-    # BAS L398-L404 (ASK): the next answer, after an EOF check
+    # BAS L454-L460 (ASK): the next answer, after an EOF check
     # BAS: NQ = NQ + 1
     V.NQ = V.NQ + 1
     if ANS.console:
@@ -93,18 +93,18 @@ def ASK(V, ANS, PR):
 
 
 def BADANSWERS(MSG):
-    # BAS L410-L412 (BADANSWERS): PRINT "ANSWERS ERROR: "; MSG$: SYSTEM 1
+    # BAS L466-L468 (BADANSWERS): PRINT "ANSWERS ERROR: "; MSG$: SYSTEM 1
     raise AnswersError("ANSWERS ERROR: " + MSG)
 
 
 def BADINPUT(MSG):
-    # BAS L406-L408 (BADINPUT): PRINT "INPUT ERROR: "; MSG$: SYSTEM 2
+    # BAS L462-L464 (BADINPUT): PRINT "INPUT ERROR: "; MSG$: SYSTEM 2
     raise LegacyInputError("INPUT ERROR: " + MSG)
 
 
 
 def DMSIN(D):
-    # BAS L418-L431 (FUNCTION DMSIN): D - SIN(D) without cancellation
+    # BAS L474-L487 (FUNCTION DMSIN): D - SIN(D) without cancellation
     if abs(D) < 0.5:
         # BAS: TERM = D * D * D / 6#: ACC = TERM
         TERM = D * D * D / 6.0
@@ -120,7 +120,7 @@ def DMSIN(D):
 
 
 def EXPD(X):
-    # BAS L433-L445 (FUNCTION EXPD): EXP(X) in double arithmetic (QB64's EXP and ^ are long double)
+    # BAS L489-L501 (FUNCTION EXPD): EXP(X) in double arithmetic (QB64's EXP and ^ are long double)
     # BAS: L2 = LOG(2#): L2H = INT(L2 * 1048576#) / 1048576#: L2L = L2 - L2H
     L2 = math.log(2.0)
     L2H = INT(L2 * 1048576.0) / 1048576.0
@@ -143,8 +143,8 @@ def EXPD(X):
 
 
 def INPUTS(V, ANS):
-    # BAS L27-L65 (INPUTS)
-    # BAS L28-L43: the prompts, answers through VAL
+    # BAS L30-L68 (INPUTS)
+    # BAS L31-L46: the prompts, answers through VAL
     V.PHI = VAL(ASK(V, ANS, PROMPT_TEXTS[0]))
     V.PHIW = VAL(ASK(V, ANS, PROMPT_TEXTS[1]))
     V.RHO = VAL(ASK(V, ANS, PROMPT_TEXTS[2]))
@@ -161,7 +161,7 @@ def INPUTS(V, ANS):
     V.ST_ = ASK(V, ANS, PROMPT_TEXTS[13])
     V.NC = VAL(ASK(V, ANS, PROMPT_TEXTS[14]))
     V.NA = VAL(ASK(V, ANS, PROMPT_TEXTS[15]))
-    # BAS L44-L47: the state, by number or word
+    # BAS L47-L50: the state, by number or word
     V.ST_ = UCASE_TRIM(V.ST_)
     V.STATE = 0
     if V.ST_ == "1" or V.ST_ == "PASSIVE":
@@ -171,7 +171,7 @@ def INPUTS(V, ANS):
     # BAS: IF STATE <> 2 THEN MSG$ = "state must be 2 (active) for a rat hole (passive would put the free surface in tension)": GOTO BADINPUT
     if V.STATE != 2:
         BADINPUT("state must be 2 (active) for a rat hole (passive would put the free surface in tension)")
-    # BAS L48-L64: range checks (psarc.params and psarc.cases.rathole3d rules)
+    # BAS L51-L67: range checks (psarc.params and psarc.cases.rathole3d rules)
     if V.PHI < 0 or V.PHI > 89:
         BADINPUT("phi_deg must be in [0, 89]")
     if V.PHIW < 0 or V.PHIW > V.PHI:
@@ -211,7 +211,7 @@ def INPUTS(V, ANS):
 
 
 def MATERIAL(V):
-    # BAS L67-L81 (MATERIAL)
+    # BAS L70-L84 (MATERIAL)
     # BAS: IF JIN = 0 THEN SP = SIN(PHI * DEGRAD): JMAT = (1# + SP) / (1# - SP) ELSE JMAT = JIN
     if V.JIN == 0:
         V.SP = math.sin(V.PHI * DEGRAD)
@@ -222,7 +222,7 @@ def MATERIAL(V):
     V.KR = V.JMAT if V.STATE == 1 else 1.0 / V.JMAT
     # BAS: IF COH = 0 THEN T = 0# ELSE T = COH / TAN(PHI * DEGRAD)
     V.T = 0.0 if V.COH == 0 else V.COH / math.tan(V.PHI * DEGRAD)
-    # BAS L71-L76: DELTA = ASIN(SIN(PHIW) / SIN(PHI)) through ATN
+    # BAS L74-L79: DELTA = ASIN(SIN(PHIW) / SIN(PHI)) through ATN
     if V.PHIW == 0:
         V.DELTA = 0.0
     else:
@@ -232,7 +232,7 @@ def MATERIAL(V):
             V.DELTA = PI / 2.0
         else:
             V.DELTA = math.atan(V.X / math.sqrt((1.0 - V.X) * (1.0 + V.X)))
-    # BAS L77-L80
+    # BAS L80-L83
     V.PW = V.PHIW * DEGRAD
     # BAS: IF STATE = 1 THEN BETA = 0.5# * (PW + DELTA) ELSE BETA = 0.5# * (DELTA - PW)
     V.BETA = 0.5 * (V.PW + V.DELTA) if V.STATE == 1 else 0.5 * (V.DELTA - V.PW)
@@ -242,14 +242,14 @@ def MATERIAL(V):
 
 
 def GEOMETRY(V):
-    # BAS L83-L109 (GEOMETRY)
-    # BAS L84-L87: turning angle PSI (concave-down arcs only), wall angle TW
+    # BAS L86-L109 (GEOMETRY)
+    # BAS L87-L90: turning angle PSI (concave-down arcs only), wall angle TW
     V.ALPH = V.ALD * DEGRAD
     V.PSI = V.ALPH + V.BETA if V.STATE == 1 else V.ALPH - V.BETA
     if V.PSI < 0.0:
         BADINPUT("the rat-hole case needs concave-down arcs (alpha above beta_a)")
     V.TW = abs(V.PSI)
-    # BAS L88-L92: top arc, outlet-edge label RO, end arc
+    # BAS L91-L95: top arc, outlet-edge label RO, end arc
     V.SA, V.CA = math.sin(V.ALPH), math.cos(V.ALPH)
     # BAS: RTOP = H / CA: RO = BOUT / SA
     V.RTOP = V.H / V.CA
@@ -258,7 +258,7 @@ def GEOMETRY(V):
         BADINPUT("outlet_half_width_m must be below the top radius")
     # BAS: REND = RO + CUT * (RTOP - RO)
     V.REND = V.RO + V.CUT * (V.RTOP - V.RO)
-    # BAS L93-L100: rat-hole half-angle AR, given or from the top diameter
+    # BAS L96-L103: rat-hole half-angle AR, given or from the top diameter
     if V.ARD > 0:
         V.AR = V.ARD * DEGRAD
     else:
@@ -272,28 +272,88 @@ def GEOMETRY(V):
     if V.TW - V.AR < 0.001:
         BADINPUT("no concave-down arc from the rat hole to the wall (wall contact angle must exceed "
                  "the rat-hole half-angle)")
-    # BAS L102-L104: the rat-hole line Q0 + L D, its contact angle THC, the wall normal N(TW)
+    # BAS L105-L107: the rat-hole line Q0 + L D, its contact angle THC, the wall normal N(TW)
     V.QZ0, V.QX0 = V.BOUT, V.BOUT / math.tan(V.ALPH)
     V.DZ0, V.DX0, V.THC = math.sin(V.AR), math.cos(V.AR), V.AR
     V.NWZ, V.NWX = math.sin(V.TW), math.cos(V.TW)
     NC = V.NC
-    # BAS L105: DIM EF(0 TO NC), EC(1 TO NC), THF(0 TO NC), ZFC(0 TO NC), XFC(0 TO NC), AFC(1 TO NC), BFC(0 TO NC), SGM(1 TO NC)
+    # BAS L108: DIM EF(0 TO NC), EC(1 TO NC), THF(0 TO NC), ZFC(0 TO NC), XFC(0 TO NC), AFC(1 TO NC), BFC(0 TO NC), SGM(1 TO NC)
     V.EF, V.EC, V.THF, V.ZFC, V.XFC = zeros(0, NC), zeros(1, NC), zeros(0, NC), zeros(0, NC), zeros(0, NC)
     V.AFC, V.BFC, V.SGM = zeros(1, NC), zeros(0, NC), zeros(1, NC)
-    EF, EC = V.EF, V.EC
-    # BAS L106-L108: faces and centres in eta
+
+
+def FACES(V):
+    # BAS L111-L149 (FACES): faces of equal crossing time of the characteristics on the top arc
+    NC, EF, EC, TW, KR = V.NC, V.EF, V.EC, V.TW, V.KR
+    # BAS: TT = RTOP: GOSUB ARCSOLVE
+    V.TT = V.RTOP
+    ARCSOLVE(V)
+    THA, RA, DTHA, DZCA, DXCA, DRA = V.THA, V.RA, V.DTHA, V.DZCA, V.DXCA, V.DRA
+    # BAS L115: DIM WCT(0 TO 2000), CCT(0 TO 2000)
+    V.WCT, V.CCT = zeros(0, 2000), zeros(0, 2000)
+    WCT, CCT = V.WCT, V.CCT
+    # BAS L116-L128: the crossing-time density W = R (TW - THA) COS(TH) / (-B2) at 2001 points
+    for K in range(0, 2001):
+        # BAS: EK = K * (1# / 2000#): IF K = 2000 THEN EK = 1#
+        EK = K * (1.0 / 2000.0)
+        if K == 2000:
+            EK = 1.0
+        # BAS: TH = THA + EK * (TW - THA)
+        TH = THA + EK * (TW - THA)
+        STH, CTH = math.sin(TH), math.cos(TH)
+        # BAS: THR = DTHA * (1# - EK)
+        THR = DTHA * (1.0 - EK)
+        ZR = DZCA + DRA * STH + RA * CTH * THR
+        XR = DXCA + DRA * CTH - RA * STH * THR
+        HH = CTH * XR + STH * ZR
+        MM = CTH * ZR - STH * XR
+        # BAS: B2 = -(HH * STH * KR + MM * CTH)
+        B2 = -(HH * STH * KR + MM * CTH)
+        if not (B2 < 0.0):
+            BADINPUT("the rat hole's characteristics must all move towards the wall on the top "
+                     "arc (b_hat < 0)")
+        # BAS: WCT(K) = RA * (TW - THA) * CTH / (-B2)
+        WCT[K] = RA * (TW - THA) * CTH / (-B2)
+    # BAS L129-L130: its integral (trapezoids)
+    CCT[0] = 0.0
+    for K in range(1, 2001):
+        # BAS: FOR K = 1 TO 2000: CCT(K) = CCT(K - 1) + 0.5# * (WCT(K) + WCT(K - 1)) / 2000#: NEXT K
+        CCT[K] = CCT[K - 1] + 0.5 * (WCT[K] + WCT[K - 1]) / 2000.0
+    # BAS L131-L146: faces at equal parts of the integral (linear interpolation of the inverse)
+    JJ = 0
     for K in range(0, NC + 1):
-        # BAS: FOR K = 0 TO NC: EF(K) = K * (1# / NC): NEXT K
-        EF[K] = K * (1.0 / NC)
+        # BAS: XV = K * (CCT(2000) / NC)
+        XV = K * (CCT[2000] / NC)
+        if XV >= CCT[2000]:
+            EF[K] = 1.0
+        else:
+            # BAS: WHILE CCT(JJ + 1) <= XV: JJ = JJ + 1: WEND
+            while CCT[JJ + 1] <= XV:
+                JJ = JJ + 1
+            if CCT[JJ] == XV:
+                EF[K] = JJ * (1.0 / 2000.0)
+            else:
+                # BAS: E0 = JJ * (1# / 2000#): E1 = (JJ + 1) * (1# / 2000#): IF JJ + 1 = 2000 THEN E1 = 1#
+                E0 = JJ * (1.0 / 2000.0)
+                E1 = (JJ + 1) * (1.0 / 2000.0)
+                if JJ + 1 == 2000:
+                    E1 = 1.0
+                # BAS: SLP = (E1 - E0) / (CCT(JJ + 1) - CCT(JJ))
+                SLP = (E1 - E0) / (CCT[JJ + 1] - CCT[JJ])
+                # BAS: EF(K) = SLP * (XV - CCT(JJ)) + E0
+                EF[K] = SLP * (XV - CCT[JJ]) + E0
+    # BAS L147-L148: the end faces and the centres in eta
+    EF[0] = 0.0
     EF[NC] = 1.0
     for K in range(1, NC + 1):
+        # BAS: FOR K = 1 TO NC: EC(K) = 0.5# * (EF(K) + EF(K - 1)): NEXT K
         EC[K] = 0.5 * (EF[K] + EF[K - 1])
 
 
 def ARCSOLVE(V):
-    # BAS L111-L138 (ARCSOLVE): arc of march label TT by Newton-Raphson on U = (L, R, THETA_A)
+    # BAS L151-L178 (ARCSOLVE): arc of march label TT by Newton-Raphson on U = (L, R, THETA_A)
     SA, TW = V.SA, V.TW
-    # BAS L113-L117: the centred guess and the convergence scale
+    # BAS L153-L157: the centred guess and the convergence scale
     V.RW = V.TT - 0.0
     V.UL = 0.0
     V.UR = V.RW
@@ -308,7 +368,7 @@ def ARCSOLVE(V):
     if V.SCL < 1e-300:
         V.SCL = 1e-300
     MJ, SOL = V.MJ, V.SOL
-    # BAS L118-L130: Newton-Raphson iterations
+    # BAS L158-L170: Newton-Raphson iterations
     IT = 1
     while IT <= 50:
         ARCRESID(V)
@@ -325,7 +385,7 @@ def ARCSOLVE(V):
             # BAS: FOR K3 = 1 TO 3: RHS(K3) = -FR(K3): NEXT K3
             V.RHS[K3] = -V.FR[K3]
         SOLVE3(V)
-        # BAS L125-L126: damp the angle step
+        # BAS L165-L166: damp the angle step
         if SOL[3] < -0.5:
             SOL[3] = -0.5
         if SOL[3] > 0.5:
@@ -340,14 +400,14 @@ def ARCSOLVE(V):
         IT += 1
     if IT > 50:
         BADINPUT("Newton-Raphson did not converge for an arc on the rat hole")
-    # BAS L131-L133: derivatives along the label, DU/DT = -MJ^-1 FT
+    # BAS L171-L173: derivatives along the label, DU/DT = -MJ^-1 FT
     ARCRESID(V)
     for K3 in range(1, 4):
         V.RHS[K3] = -V.FT[K3]
     SOLVE3(V)
     if not (V.UR > 0.0 and TW - V.UT >= 0.001):
         BADINPUT("no annulus arc on the rat hole (needs R > 0 and a turning angle of 0.0573 deg)")
-    # BAS L135-L137: centre, radius, inner angle and their derivatives
+    # BAS L175-L177: centre, radius, inner angle and their derivatives
     # BAS: ZCA = RW * SA - UR * NWZ: XCA = RW * CA - UR * NWX
     V.ZCA = V.RW * SA - V.UR * V.NWZ
     V.XCA = V.RW * V.CA - V.UR * V.NWX
@@ -358,7 +418,7 @@ def ARCSOLVE(V):
 
 
 def ARCRESID(V):
-    # BAS L140-L150 (ARCRESID): contact conditions FR(U), Jacobian MJ = DF/DU, FT = DF/DT
+    # BAS L180-L190 (ARCRESID): contact conditions FR(U), Jacobian MJ = DF/DU, FT = DF/DT
     FR, MJ, FT = V.FR, V.MJ, V.FT
     # BAS: DNZ = NWZ - SIN(UT): DNX = NWX - COS(UT)
     DNZ = V.NWZ - math.sin(V.UT)
@@ -378,13 +438,13 @@ def ARCRESID(V):
 
 
 def SOLVE3(V):
-    # BAS L152-L178 (SOLVE3): Gaussian elimination with partial pivoting, MJ SOL = RHS
+    # BAS L192-L218 (SOLVE3): Gaussian elimination with partial pivoting, MJ SOL = RHS
     MJ, RHS, SOL, GA, GB = V.MJ, V.RHS, V.SOL, V.GA, V.GB
     for I3 in range(1, 4):
         for J3 in range(1, 4):
             GA[I3][J3] = MJ[I3][J3]
         GB[I3] = RHS[I3]
-    # BAS L158-L172: elimination
+    # BAS L198-L212: elimination
     for K3 in range(1, 3):
         P3 = K3
         for I3 in range(K3 + 1, 4):
@@ -402,7 +462,7 @@ def SOLVE3(V):
                 GA[I3][J3] = GA[I3][J3] - ML * GA[K3][J3]
             # BAS: GB(I3) = GB(I3) - ML * GB(K3)
             GB[I3] = GB[I3] - ML * GB[K3]
-    # BAS L173-L177: back substitution
+    # BAS L213-L217: back substitution
     for I3 in range(3, 0, -1):
         S3 = GB[I3]
         for J3 in range(I3 + 1, 4):
@@ -413,12 +473,12 @@ def SOLVE3(V):
 
 
 def ARCFACES(V):
-    # BAS L180-L209 (ARCFACES): face angles and points, side-flux coefficients BFC(),
+    # BAS L220-L249 (ARCFACES): face angles and points, side-flux coefficients BFC(),
     # projected areas AFC(), first moments SGM() of the circular segments of the cells
     NC, EF, TW, KR = V.NC, V.EF, V.TW, V.KR
     THF, ZFC, XFC, AFC, BFC, SGM = V.THF, V.ZFC, V.XFC, V.AFC, V.BFC, V.SGM
     ZCA, XCA, RA, THA, DZCA, DXCA, DRA, DTHA = V.ZCA, V.XCA, V.RA, V.THA, V.DZCA, V.DXCA, V.DRA, V.DTHA
-    # BAS L183-L193: faces
+    # BAS L223-L233: faces
     for K in range(0, NC + 1):
         # BAS: THF(K) = THA + EF(K) * (TW - THA)
         THF[K] = THA + EF[K] * (TW - THA)
@@ -437,7 +497,7 @@ def ARCFACES(V):
         # BAS: B2 = -(HH * STH * KR + MM * CTH): BFC(K) = ZFC(K) * B2
         B2 = -(HH * STH * KR + MM * CTH)
         BFC[K] = ZFC[K] * B2
-    # BAS L194-L208: cells
+    # BAS L234-L248: cells
     for K in range(1, NC + 1):
         # BAS: AFC(K) = 0.5# * ZFC(K) * ZFC(K) - 0.5# * ZFC(K - 1) * ZFC(K - 1)
         AFC[K] = 0.5 * ZFC[K] * ZFC[K] - 0.5 * ZFC[K - 1] * ZFC[K - 1]
@@ -466,7 +526,7 @@ def ARCFACES(V):
 
 
 def _courant_of_faces(NC, BB, AA):
-    """The Courant loop of the program on one arc (BAS L221-L225 and L283-L287)."""
+    """The Courant loop of the program on one arc (BAS L276-L280 and L344-L348)."""
     CMAX = 0.0
     for K in range(1, NC + 1):
         OU = 0.0
@@ -481,13 +541,38 @@ def _courant_of_faces(NC, BB, AA):
 
 
 def GRID(V):
-    # BAS L211-L254 (GRID)
+    # BAS L251-L311 (GRID)
     NC = V.NC
-    # BAS L214: DIM SMP(0 TO 119), CSM(0 TO 119), CUM(0 TO 119)
+    # BAS L256-L257: a given number of steps against the memory limit, before the arcs
+    # BAS: MEMB = 8# * 7# * (NA + 1#) * (NC + 1#)
+    V.MEMB = 8.0 * 7.0 * (V.NA + 1.0) * (V.NC + 1.0)
+    if V.MEMB > 1073741824.0:
+        BADINPUT("n_cells and n_arcs need" + STR(INT(V.MEMB / 1048576.0)) + " MB of arrays, above "
+                 "the 1024 MB this program allows")
+    # BAS L258-L259: DIM TJ(0 TO NC)
+    V.TJ = zeros(0, NC)
+    TJ = V.TJ
+    # BAS: TJ(0) = RTOP: NJ = NC
+    TJ[0] = V.RTOP
+    V.NJ = NC
+    # BAS L260-L264: steps above the arrival, the cell the jump crosses at Courant number 1
+    for I in range(0, NC):
+        V.TT = TJ[I]
+        ARCSOLVE(V)
+        ARCFACES(V)
+        # BAS: TJ(I + 1) = TJ(I) - AFC(I + 1) / (-BFC(I + 1))
+        TJ[I + 1] = TJ[I] - V.AFC[I + 1] / (-V.BFC[I + 1])
+        # BAS: IF TJ(I + 1) <= REND THEN NJ = 0: EXIT FOR
+        if TJ[I + 1] <= V.REND:
+            V.NJ = 0
+            break
+    NJ = V.NJ
+    # BAS L267: DIM SMP(0 TO 119), CSM(0 TO 119), CUM(0 TO 119)
     V.SMP, V.CSM, V.CUM = zeros(0, 119), zeros(0, 119), zeros(0, 119)
     SMP, CSM, CUM = V.SMP, V.CSM, V.CUM
-    # BAS L215-L219: 120 sample labels, geometric towards the outlet-edge label RO
-    V.DHI = V.RTOP - V.RO
+    # BAS L268-L272: 120 sample labels below arc NJ, geometric towards the outlet-edge label RO
+    # BAS: DHI = TJ(NJ) - RO: DLO = REND - RO
+    V.DHI = TJ[NJ] - V.RO
     V.DLO = V.REND - V.RO
     for I in range(0, 120):
         # BAS: TS = I * (1# / 119#): IF I = 119 THEN TS = 1#
@@ -496,70 +581,83 @@ def GRID(V):
             TS = 1.0
         # BAS: SMP(I) = RO + DHI * EXPD(TS * LOG(DLO / DHI))
         SMP[I] = V.RO + V.DHI * EXPD(TS * math.log(V.DLO / V.DHI))
-    # BAS L220-L229: Courant number per unit step on each sample arc
+    # BAS L273-L282: Courant number per unit step on each sample arc
     for I in range(0, 120):
         V.TT = SMP[I]
         ARCSOLVE(V)
         ARCFACES(V)
         # BAS: NU = OU / AFC(K): IF NU > CMAX THEN CMAX = NU
         CSM[I] = _courant_of_faces(NC, V.BFC, V.AFC)
-    # BAS L230-L231: its integral (trapezoids)
+    # BAS L283-L284: its integral (trapezoids)
     CUM[0] = 0.0
     for I in range(1, 120):
         # BAS: FOR I = 1 TO 119: CUM(I) = CUM(I - 1) + 0.5# * (CSM(I) + CSM(I - 1)) * (SMP(I - 1) - SMP(I)): NEXT I
         CUM[I] = CUM[I - 1] + 0.5 * (CSM[I] + CSM[I - 1]) * (SMP[I - 1] - SMP[I])
-    # BAS L232-L233: NAUTO = -INT(-(CUM(119) / 0.8#)): IF NAUTO < 12 THEN NAUTO = 12
-    V.NAUTO = int(-INT(-(CUM[119] / 0.8)))
-    if V.NAUTO < 12:
-        V.NAUTO = 12
+    # BAS L285-L287: NBAUTO = -INT(-(CUM(119) / 0.8#)): IF NBAUTO < 12 THEN NBAUTO = 12
+    V.NBAUTO = int(-INT(-(CUM[119] / 0.8)))
+    if V.NBAUTO < 12:
+        V.NBAUTO = 12
+    # BAS: NAUTO = NJ + NBAUTO
+    V.NAUTO = NJ + V.NBAUTO
     V.NAIN = V.NA
     if V.NA == 0:
         V.NA = V.NAUTO
     NA = V.NA
-    # BAS L234-L235: refuse, before DIM, a grid whose march arrays would exceed 1 GiB
+    # BAS L288-L289: refuse, before DIM, a grid whose march arrays would exceed 1 GiB
     # BAS: MEMB = 8# * 7# * (NA + 1#) * (NC + 1#)
     V.MEMB = 8.0 * 7.0 * (NA + 1.0) * (V.NC + 1.0)
     if V.MEMB > 1073741824.0:
         BADINPUT("n_cells and n_arcs need" + STR(INT(V.MEMB / 1048576.0)) + " MB of arrays, above "
                  "the 1024 MB this program allows")
-    # BAS L236-L253: labels equidistributing the integral (linear interpolation)
+    # BAS L290-L291: NB = NA - NJ, at least one step below the arrival
+    V.NB = NA - NJ
+    NB = V.NB
+    if NB < 1:
+        BADINPUT("n_arcs makes the explicit march unstable (it leaves no step below the arrival of "
+                 "the jump from the top corner); use n_arcs = 0 (automatic: about"
+                 + STR(V.NAUTO) + " steps)")
+    # BAS L292-L293: DIM TL(0 TO NA), the steps above the arrival
     V.TL = zeros(0, NA)
     TL = V.TL
-    # BAS: STP = (CUM(119) - 0#) / NA
-    V.STP = (CUM[119] - 0.0) / NA
+    for I in range(0, NJ + 1):
+        # BAS: FOR I = 0 TO NJ: TL(I) = TJ(I): NEXT I
+        TL[I] = TJ[I]
+    # BAS L294-L310: labels below equidistributing the integral (linear interpolation)
+    # BAS: STP = (CUM(119) - 0#) / NB
+    V.STP = (CUM[119] - 0.0) / NB
     JJ = 0
-    for I in range(0, NA + 1):
-        # BAS: XV = I * STP + 0#: IF I = NA THEN XV = CUM(119)
+    for I in range(0, NB + 1):
+        # BAS: XV = I * STP + 0#: IF I = NB THEN XV = CUM(119)
         XV = I * V.STP + 0.0
-        if I == NA:
+        if I == NB:
             XV = CUM[119]
         if XV >= CUM[119]:
-            TL[I] = SMP[119]
+            TL[NJ + I] = SMP[119]
         else:
             # BAS: WHILE CUM(JJ + 1) <= XV: JJ = JJ + 1: WEND
             while CUM[JJ + 1] <= XV:
                 JJ = JJ + 1
             if CUM[JJ] == XV:
-                TL[I] = SMP[JJ]
+                TL[NJ + I] = SMP[JJ]
             else:
                 # BAS: SLP = (SMP(JJ + 1) - SMP(JJ)) / (CUM(JJ + 1) - CUM(JJ))
                 SLP = (SMP[JJ + 1] - SMP[JJ]) / (CUM[JJ + 1] - CUM[JJ])
-                # BAS: TL(I) = SLP * (XV - CUM(JJ)) + SMP(JJ)
-                TL[I] = SLP * (XV - CUM[JJ]) + SMP[JJ]
-    # BAS: TL(0) = RTOP: TL(NA) = REND
-    TL[0] = V.RTOP
+                # BAS: TL(NJ + I) = SLP * (XV - CUM(JJ)) + SMP(JJ)
+                TL[NJ + I] = SLP * (XV - CUM[JJ]) + SMP[JJ]
+    # BAS: TL(NJ) = TJ(NJ): TL(NA) = REND
+    TL[NJ] = TJ[NJ]
     TL[NA] = V.REND
 
 
 def COEFFS(V):
-    # BAS L256-L296 (COEFFS)
+    # BAS L313-L353 (COEFFS)
     NA, NC, TL = V.NA, V.NC, V.TL
-    # BAS L257-L259: the arrays
+    # BAS L314-L316: the arrays
     V.A, V.BF, V.W = zeros2(NA, 1, NC), zeros2(NA - 1, 0, NC), zeros2(NA - 1, 1, NC)
     V.ZFA, V.XFA, V.SGA = zeros2(NA, 0, NC), zeros2(NA, 0, NC), zeros2(NA, 1, NC)
     V.PZC, V.PXC, V.PRA, V.PTHA = zeros(0, NA), zeros(0, NA), zeros(0, NA), zeros(0, NA)
     A, BF, W, ZFA, XFA, SGA = V.A, V.BF, V.W, V.ZFA, V.XFA, V.SGA
-    # BAS L260-L268: every arc: its parameters, face points, areas, side fluxes, segments
+    # BAS L317-L325: every arc: its parameters, face points, areas, side fluxes, segments
     for I in range(0, NA + 1):
         V.TT = TL[I]
         ARCSOLVE(V)
@@ -574,7 +672,7 @@ def COEFFS(V):
         for K in range(1, NC + 1):
             A[I][K] = V.AFC[K]
             SGA[I][K] = V.SGM[K]
-    # BAS L269-L281: cell volumes per radian: quadrilateral (Pappus) + upper - lower segment
+    # BAS L326-L338: cell volumes per radian: quadrilateral (Pappus) + upper - lower segment
     for I in range(0, NA):
         for K in range(1, NC + 1):
             Z0, X0, Z1, X1 = ZFA[I + 1][K - 1], XFA[I + 1][K - 1], ZFA[I + 1][K], XFA[I + 1][K]
@@ -588,10 +686,12 @@ def COEFFS(V):
             PM = PM + (Z3 + Z0) * (Z3 * X0 - Z0 * X3)
             # BAS: W(I, K) = GAM * (PM / 6# + SGA(I, K) - SGA(I + 1, K))
             W[I][K] = V.GAM * (PM / 6.0 + SGA[I][K] - SGA[I + 1][K])
-    # BAS L282-L295: a given number of steps must keep the Courant number at most 1
+    # BAS L339-L352: a given number of steps must keep the Courant number at most 1 below the
+    # arrival
     if V.NAIN > 0:
         V.NUMAX = 0.0
-        for I in range(0, NA):
+        # BAS: FOR I = NJ TO NA - 1
+        for I in range(V.NJ, NA):
             CMAX = _courant_of_faces(NC, BF[I], A[I])
             # BAS: NU = (TL(I) - TL(I + 1)) * CMAX: IF NU > NUMAX THEN NUMAX = NU
             NU = (TL[I] - TL[I + 1]) * CMAX
@@ -603,61 +703,61 @@ def COEFFS(V):
 
 
 def MARCH(V):
-    # BAS L298-L326 (MARCH)
+    # BAS L355-L382 (MARCH)
     NA, NC, A, BF, W, R = V.NA, V.NC, V.A, V.BF, V.W, V.TL
-    # BAS L299: DIM SIG(0 TO NA, 1 TO NC), FLX(0 TO NC), WFLX(0 TO NA - 1)
-    V.SIG, V.FLX, V.WFLX = zeros2(NA, 1, NC), zeros(0, NC), zeros(0, NA - 1)
-    SIG, FLX, WFLX = V.SIG, V.FLX, V.WFLX
+    # BAS L359: DIM SIG(0 TO NA, 1 TO NC), PHF(0 TO NC), WFLX(0 TO NA - 1)
+    V.SIG, V.PHF, V.WFLX = zeros2(NA, 1, NC), zeros(0, NC), zeros(0, NA - 1)
+    SIG, PHF, WFLX = V.SIG, V.PHF, V.WFLX
     # BAS: FOR K = 1 TO NC: SIG(0, K) = SIGTOP: NEXT K
     for K in range(1, NC + 1):
         SIG[0][K] = V.SIGTOP
-    # BAS L301-L304: the free-surface value and the inflow check of the inner face
+    # BAS L361-L366: the free-surface value; every face must carry flux towards the wall
     # BAS: SB0 = T / KR
     V.SB0 = V.T / V.KR
     for I in range(0, NA):
-        if BF[I][0] > 0.0:
-            BADINPUT("a prescribed inner-boundary stress needs an inflow inner face (B_0 <= 0)")
+        for K in range(0, NC + 1):
+            if BF[I][K] > 0.0:
+                BADINPUT("the march needs every face to carry flux towards the wall (B <= 0)")
     V.NUMAX = 0.0
     for I in range(0, NA):
         # BAS: DR = TL(I) - TL(I + 1)
         DR = R[I] - R[I + 1]
-        # BAS L308-L315: upwind side fluxes at the faces
-        for K in range(0, NC + 1):
-            if BF[I][K] <= 0.0:
-                UP = 0.0 if K == 0 else SIG[I][K]
-            else:
-                UP = 0.0 if K == NC else SIG[I][K + 1]
-            # BAS: FLX(K) = BF(I, K) * UP
-            FLX[K] = BF[I][K] * UP
-        # BAS L316-L323: new row: force of each cell, then its stress
+        # BAS: PHF(0) = DR * (-BF(I, 0)) * SB0
+        PHF[0] = DR * (-BF[I][0]) * V.SB0
+        # BAS L371-L379: the sweep: old content out up to A, the rest of the outflow from the new
         for K in range(1, NC + 1):
-            WK = W[I][K]
-            if K == 1:
-                # BAS: WK = W(I, K): IF K = 1 THEN WK = W(I, 1) - DR * BF(I, 0) * SB0
-                WK = W[I][1] - DR * BF[I][0] * V.SB0
-            # BAS: FC = A(I, K) * SIG(I, K) + DR * (FLX(K) - FLX(K - 1)) + WK
-            FC = A[I][K] * SIG[I][K] + DR * (FLX[K] - FLX[K - 1]) + WK
-            # BAS: SIG(I + 1, K) = FC / A(I + 1, K)
-            SIG[I + 1][K] = FC / A[I + 1][K]
-            OU = 0.0
-            if -BF[I][K] > 0.0:
-                OU = -BF[I][K]
-            if BF[I][K - 1] > 0.0:
-                OU = OU + BF[I][K - 1]
-            # BAS: NU = DR * OU / A(I, K): IF NU > NUMAX THEN NUMAX = NU
-            NU = DR * OU / A[I][K]
+            # BAS: DK = DR * (-BF(I, K)): AK = A(I, K)
+            DK = DR * (-BF[I][K])
+            AK = A[I][K]
+            # BAS: KEEP = AK - DK: IF KEEP < 0# THEN KEEP = 0#
+            KEEP = AK - DK
+            if KEEP < 0.0:
+                KEEP = 0.0
+            # BAS: OUTK = DK: IF AK < DK THEN OUTK = AK
+            OUTK = DK
+            if AK < DK:
+                OUTK = AK
+            # BAS: IMPK = DK - AK: IF IMPK < 0# THEN IMPK = 0#
+            IMPK = DK - AK
+            if IMPK < 0.0:
+                IMPK = 0.0
+            # BAS: SIG(I + 1, K) = (KEEP * SIG(I, K) + W(I, K) + PHF(K - 1)) / (A(I + 1, K) + IMPK)
+            SIG[I + 1][K] = (KEEP * SIG[I][K] + W[I][K] + PHF[K - 1]) / (A[I + 1][K] + IMPK)
+            # BAS: PHF(K) = OUTK * SIG(I, K) + IMPK * SIG(I + 1, K)
+            PHF[K] = OUTK * SIG[I][K] + IMPK * SIG[I + 1][K]
+            # BAS: NU = DK / AK: IF NU > NUMAX THEN NUMAX = NU
+            NU = DK / AK
             if NU > V.NUMAX:
                 V.NUMAX = NU
-        # BAS: WFLX(I) = DR * (FLX(NC) - FLX(0))
-        WFLX[I] = DR * (FLX[NC] - FLX[0])
-
+        # BAS: WFLX(I) = -PHF(NC)
+        WFLX[I] = -PHF[NC]
 
 
 def RESULTS(V):
-    # BAS L328-L378 (RESULTS): returns the text of OUTPATH$
+    # BAS L384-L434 (RESULTS): returns the text of OUTPATH$
     P = PrintFile()
     NA, NC, SIG, A, TL, T, KR = V.NA, V.NC, V.SIG, V.A, V.TL, V.T, V.KR
-    # BAS L330-L352: header (program, inputs, derived values)
+    # BAS L386-L408: header (program, inputs, derived values)
     P.PRINT("# psarc legacy QB64 program ", CASENAME, ".bas: ", PROGTITLE, ", explicit PSA march")
     for name, value in (("phi_deg", V.PHI), ("phi_w_deg", V.PHIW), ("rho_kg_m3", V.RHO),
                         ("cohesion_Pa", V.COH), ("J", V.JIN), ("g", V.GRAV), ("alpha_deg", V.ALD),
@@ -676,7 +776,7 @@ def RESULTS(V):
                              ("max_courant", F, V.NUMAX)):
         P.PRINT("# derived " + name, end="")
         P.PRINT_USING(fmt, value)
-    # BAS L353-L366: wall table, one line per arc
+    # BAS L409-L422: wall table, one line per arc
     P.PRINT("# table wall")
     P.PRINT("# columns arc r_m t_m x_m z_m sigma_R_Pa sigma_theta_Pa sigma_w_Pa tau_w_Pa "
             "sigma_R_axis_Pa vertical_force_N")
@@ -697,7 +797,7 @@ def RESULTS(V):
         # BAS: PRINT #1, USING F$; RW; TL(I); RW * CA; RW * SA; SRW - T; STW - T; SWE - T; TAUW; SIG(I, 1) - T; VF * FS
         P.PRINT_USING(F, RW, TL[I], RW * V.CA, RW * V.SA, SRW - T, STW - T, SWE - T, TAUW,
                       SIG[I][1] - T, VF * FS)
-    # BAS L367-L376: field table, one line per arc and cell
+    # BAS L423-L432: field table, one line per arc and cell
     P.PRINT("# table field")
     P.PRINT("# columns arc cell r_m t_m eta theta_rad z_m x_m sigma_R_Pa sigma_theta_Pa")
     EC, TW = V.EC, V.TW
@@ -729,7 +829,7 @@ def run(answers, out_path=None, V=None):
     AnswersError
         (a ValueError) where it stops at BADANSWERS with exit code 1 (too few answers).
     """
-    # BAS L16-L25: main program (GOSUB ARGS: psarc.legacy.main, before run)
+    # BAS L18-L28: main program (GOSUB ARGS: psarc.legacy.main, before run)
     if V is None:
         V = new_vars()
     V.NQ = 0
@@ -740,6 +840,7 @@ def run(answers, out_path=None, V=None):
     INPUTS(V, ANS)
     MATERIAL(V)
     GEOMETRY(V)
+    FACES(V)
     GRID(V)
     COEFFS(V)
     MARCH(V)
