@@ -134,6 +134,37 @@ def reference(case: str, params: dict):
     return wall_axis(res) + (est,)
 
 
+def base_scene_r(case: str, params: dict):
+    """Arc labels of the scene of ``params``. [m]"""
+    return psarc.build_scene(case, **params).r
+
+
+def explicit_reference(case: str, params: dict, w_ref):
+    """The wall reference of the explicit march. On the rat hole's jump-following grid the wall
+    stress is two-valued at the arc where the jump from the top corner reaches the wall
+    (docs/theory-insert.md I-11): the march gives the value below the jump, which is compared
+    with the characteristics just below the corner characteristic's own arrival."""
+    if case != "rathole3d":
+        return w_ref
+    import dataclasses
+
+    from psarc.cases.rathole3d import jump_arc
+    from psarc.result import annular_wall_table
+    from psarc.solvers.characteristics import solve_characteristics
+    from psarc.solvers.tracing import Corner, Tracer
+
+    sc = psarc.build_scene(case, **params)
+    ja = jump_arc(sc)
+    if ja is None:
+        return w_ref
+    t_arrival = float(Corner(Tracer(sc)).t_of_eta(np.array([1.0]))[0])
+    below = dataclasses.replace(sc, r=np.array([t_arrival - 1e-9 * (t_arrival - sc.r[-1])]))
+    sol = solve_characteristics(below, inner_sigma=sc.inner_sigma_eff, field=False)
+    out = np.array(w_ref, dtype=float, copy=True)
+    out[ja] = annular_wall_table(below, sol["wall"], sol["axis"], np.zeros(1))["sigma_w_Pa"][0]
+    return out
+
+
 def fit_order(h, err) -> float:
     """Least-squares slope of log(err) against log(h) (algebraic order)."""
     h, err = np.asarray(h, float), np.asarray(err, float)
@@ -218,6 +249,7 @@ def bench_case(case: str, cells, modes, repeats: int) -> dict:
         p = dict(base, n_cells=n)
         res, t = timed(lambda: psarc.solve(case, **p), repeats)
         w_ref, a_ref, _ = reference(case, p)
+        w_ref = explicit_reference(case, p, w_ref)
         w, a = wall_axis(res)
         rows.append(
             dict(
@@ -233,7 +265,16 @@ def bench_case(case: str, cells, modes, repeats: int) -> dict:
     # (c) spectral solver over n_modes at the default grid
     w_ref, a_ref, ref_est = reference(case, base)
     for m in modes:
-        res, t = timed(lambda: psarc.solve(case, method="accurate", n_modes=m, **base), repeats)
+        try:
+            res, t = timed(lambda: psarc.solve(case, method="accurate", n_modes=m, **base),
+                           repeats)
+        except ValueError as exc:   # the solver refuses a setting it cannot resolve: say so
+            why = str(exc).split(";")[0].split(": ", 1)[-1]
+            rows.append(dict(solver="accurate", knob=f"n_modes={m} (refused: {why})", m=m,
+                             h=float("nan"), n_arcs=len(base_scene_r(case, base)) - 1,
+                             time_s=float("nan"), err_wall=float("nan"),
+                             err_axis=float("nan"), estimate=None))
+            continue
         w, a = wall_axis(res)
         m_eff = res.meta["n_modes"]
         rows.append(
@@ -256,7 +297,8 @@ def bench_case(case: str, cells, modes, repeats: int) -> dict:
         try:
             (w, a), t = timed(lambda: run(**base), max(1, min(repeats, 3)))
             rows.append(dict(solver="legacy", knob="default grid", h=float("nan"),
-                             n_arcs=len(w) - 1, time_s=t, err_wall=rel_err(w, w_ref),
+                             n_arcs=len(w) - 1, time_s=t,
+                             err_wall=rel_err(w, explicit_reference(case, base, w_ref)),
                              err_axis=rel_err(a, a_ref)))
         except Exception as exc:  # report, do not hide: the port's interface may differ
             legacy_note = f"legacy port present but not run: {type(exc).__name__}: {exc}"
@@ -585,9 +627,13 @@ def write_report(
         "The explicit march reports the wall and axis values of its first and last cells (the cell "
         "centres half a cell from the wall and from the axis): that offset is part of its "
         "first-order "
-        "error, as a user sees it."
+        "error, as a user sees it. The rat hole's wall stress is two-valued at the arc where the "
+        "jump from its top corner arrives: there the march's value (below the jump) is compared "
+        "with the characteristics just below the corner characteristic's arrival "
+        "(docs/theory-insert.md I-11)."
     )
-    add("- The explicit march runs on its automatic stable grid (largest Courant number 0.9), so "
+    add("- The explicit march runs on its automatic stable grid (largest Courant number 0.9; the "
+        "rat hole: its jump-following grid, Courant number 1 in the cells the jump crosses), so "
         "halving the cell width also halves the steps: the error is first order in one parameter "
         "`h = 1/n_cells`.")
     add(
@@ -631,11 +677,15 @@ def write_report(
         "are not resolved; the estimate has that floor (2 rtol; the error against `rtol = "
         "1e-12` is measured up to 1.7e-9). Independent checks (tests/test_characteristics.py): "
         "above the insert apex it equals cone3d's spectral solution to 1e-8, and the explicit "
-        "march converges to it (mean wall error halving per doubling). The rat hole's explicit "
-        "order in the largest error is low (0.2) because its wall stress jumps where the "
-        "characteristic from the corner of the top arc and the free surface arrives: a first-"
-        "order upwind march smears a jump, and converges to it at order 1/2 in the mean "
-        "(docs/theory-insert.md I-11).\n"
+        "march converges to it (mean wall error halving per doubling). The rat hole's wall "
+        "stress jumps where the characteristic from the corner of the top arc and the free "
+        "surface arrives; its grid keeps that jump on a cell face (faces of equal crossing time, "
+        "the cell the jump crosses at Courant number 1 in each step, docs/theory-insert.md "
+        "I-11), so the largest wall error converges at first order too"
+        + "".join(f" ({r['order_wall']:.2f} above)" for r in bench if r["case"] == "rathole3d")
+        + "; at the arc where the jump reaches the wall the march's value is the one below the "
+        "jump, compared with the characteristics just below the corner characteristic's own "
+        "arrival (uniform cells smear the jump, and their largest error hardly converges).\n"
     )
     add("**Why the estimate used to stall near 1e-8.** Before this study the spectral solver "
         "applied one matrix exponential of the forced (augmented) system from the top to every "

@@ -65,8 +65,8 @@ def spreadsheet_scene(case: str, **inputs) -> Scene:
 
     ``steps`` (keyword, default :data:`ANNULAR_STEPS`) gives the steps per piece; ``n_arcs``, if
     given, must equal their sum. The labels follow :func:`annular_labels` (the rule of the
-    ``Arcs`` sheet), not psarc's own Courant-equidistributing grid, so that the sheet needs no
-    sampled Courant table; the march on them is :func:`psarc.cases.insert3d.march_annular`.
+    ``Arcs`` sheet), not psarc's own grid, so that the sheet needs no sampled Courant table, and
+    the cells are uniform in eta; the march on them is :func:`psarc.solve.march_annular`.
     """
     if case not in ANNULAR_CASES:
         raise ValueError(
@@ -88,7 +88,10 @@ def spreadsheet_scene(case: str, **inputs) -> Scene:
             f"({', '.join(q.name for q in fam.pieces)}); got {steps}"
         )
     r = annular_labels(fam, steps, annular_t_sing(fam))
-    return dataclasses.replace(base, r=r, inputs={**p, "n_arcs": sum(steps)})
+    # the sheet's cells are uniform in eta (its Derived face table), whatever the case's own
+    # faces (the rat hole's follow its corner's jump, psarc.cases.rathole3d)
+    ef = np.linspace(0.0, 1.0, p["n_cells"] + 1)
+    return dataclasses.replace(base, r=r, eta_faces=ef, inputs={**p, "n_arcs": sum(steps)})
 
 
 def spreadsheet_result(case: str, **inputs):
