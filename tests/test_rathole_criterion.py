@@ -93,7 +93,7 @@ def test_index_from_field_converges_at_first_order_with_the_explicit_march():
 
 @pytest.mark.xfail(
     strict=True,
-    reason="issue 14: the explicit march's face hoop stress (J = 1) is 5.4e-2 off "
+    reason="issue 14: the explicit march's face hoop stress (J = 1) is 2.9e-2 off "
     "the characteristics at the default grid (first order, no corner jump in this field, so "
     "item 2's corner treatment alone may not fix it); the criterion uses the closed form (R-4)",
 )

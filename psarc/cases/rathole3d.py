@@ -202,7 +202,7 @@ def jump_grid(family, eta_faces, k_ratio, r_o, n_arcs=None):
     ------
     ValueError
         ``n_arcs`` leaves no step below the arrival arc or makes those steps unstable (largest
-        Courant number above 1).
+        Courant number above 1); a face that does not carry flux towards the wall.
     """
     piece = family.pieces[0]
     n = eta_faces.size - 1
@@ -212,7 +212,12 @@ def jump_grid(family, eta_faces, k_ratio, r_o, n_arcs=None):
     r_end = float(piece.t_lo)
     for i in range(n):
         A, B = _arc_coefficients(family, t[-1], eta_faces, k_ratio)
-        t.append(t[-1] - A[i] / -B[i + 1])
+        step = A[i] / -B[i + 1]
+        if not step > 0.0:
+            raise ValueError(
+                f"the rat hole's characteristics must move towards the wall (B < 0) on every "
+                f"arc; got B={B[i + 1]:.3g} m on face {i + 1} of the arc t={t[-1]:.6g} m")
+        t.append(t[-1] - step)
         if t[-1] <= r_end:   # no arrival: the corner characteristic leaves through the last
             t = t[:1]        # arc, the wall sees no jump; equidistributed steps from the top
             break
