@@ -11,8 +11,8 @@ Coded answers (the programs read these into numeric or string variables):
 - ``state``: ``1`` or ``PASSIVE``; ``2`` or ``ACTIVE`` (any case).
 - ``spacing`` (hoppers): ``1`` or ``GEOMETRIC``; ``2`` or ``UNIFORM``.
 - ``n_arcs``: ``0`` means automatic (largest Courant number 0.9, as
-  :func:`psarc.scene.arc_grid`; rathole3d: the Courant-equidistributing grid of
-  :func:`psarc.annular.family_grid`).
+  :func:`psarc.scene.arc_grid`; rathole3d: the jump-following grid of
+  :func:`psarc.cases.rathole3d.jump_grid`, a given number being the total).
 - ``rathole_half_angle_deg`` / ``rathole_top_diameter_m`` (rathole3d): give one, 0 for the other.
 - insert3d: a given ``n_arcs`` is shared among the arc pieces (psarc.annular.family_grid).
 - An empty numeric answer is 0, as QBasic's ``INPUT`` makes it.
