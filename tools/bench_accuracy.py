@@ -601,6 +601,17 @@ def plot(results: list[dict], path: Path) -> None:
     plt.close(fig)
 
 
+def load_note() -> str:
+    """The machine's load when the run started (other work inflates the timings)."""
+    try:
+        load = os.getloadavg()[0]
+    except (AttributeError, OSError):
+        return ""
+    return (f" (load average {load:.1f} on {os.cpu_count()} cores when this run started: above "
+            "the core count, other work slowed the timings down by about that ratio)")
+
+
+
 def write_report(
     path: Path, png: Path, bench, limits, sweeps, apex, extremes, args, elapsed
 ) -> None:
@@ -612,7 +623,7 @@ def write_report(
         f"psarc {psarc.__version__}, Python {platform.python_version()}, numpy {np.__version__}, "
         f"BLAS threads limited to 1, {args.repeats} repeats (median), run time {elapsed:.0f} s. "
         "Timings are of `psarc.solve` as a user calls it (validation, grid, solver, result tables) "
-        "on a shared machine: read them as +-30 %.\n")
+        "on a shared machine: read them as +-30 %" + args.load_note + ".\n")
     add("## 1. Method of measurement\n")
     add("- Inputs: each case's default parameters (`psarc.CASES[case].PARAMS`; silos `phi=30`, "
         "`phi_w=20` deg, `b=1` m, `H=10` m; hoppers `alpha=20` deg, `H=3` m, to `r/r_top = 1e-3`; "
@@ -1072,6 +1083,7 @@ def main(argv=None) -> int:
         return 2
     cells = (5, 10, 20, 40) if args.quick else (5, 10, 20, 40, 80)
     modes = (4, 5, 6, 8, 12, 24) if args.quick else (4, 5, 6, 7, 8, 10, 12, 16, 24)
+    args.load_note = load_note()
     t0 = time.perf_counter()
     bench = []
     for case in cases:
