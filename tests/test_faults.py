@@ -1,4 +1,4 @@
-"""Faults and size limits (issue 17): output sets written whole or not at all under a full disk,
+"""Faults and size limits: output sets written whole or not at all under a full disk,
 a failing writer, an interruption, a read-only folder and a killed command line; grids above
 the caps refused before anything is allocated; the stability advice always accepted; the
 largest accepted grid within its memory budget."""
@@ -217,7 +217,7 @@ def test_stability_advice_is_always_accepted():
 
 
 def test_silo_advice_with_small_courant_per_metre():
-    # c < 1 per metre of a wide silo: the advice used to be "n_arcs >= 1" (issue 17)
+    # c < 1 per metre of a wide silo: the advice used to be "n_arcs >= 1"
     n = advice_round_trip("silo2d", dict(half_width_m=40.0, height_m=50.0), "n_arcs", 1)
     assert n > 1
 

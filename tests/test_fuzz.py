@@ -1,4 +1,4 @@
-"""Seeded fuzz of psarc.solve over every case and both methods (issue 17), and the invalid
+"""Seeded fuzz of psarc.solve over every case and both methods, and the invalid
 values of every parameter: an accepted input gives finite, compressive stresses with a finite
 error estimate at most psarc.solve.MAX_ERROR_ESTIMATE; anything else is a one-line ValueError
 naming the parameter. The draws and the checks are those of tools/robustness_report.py, which
@@ -123,7 +123,7 @@ def test_a_hopper_at_the_length_bounds_is_finite():
         assert report.check_result(psarc.solve("cone3d", **kw)) is None
 
 
-# the rat-hole inputs of issue 17 that gave NaN, -1.8e22 Pa or ran for minutes
+# the rat-hole inputs that once gave NaN, -1.8e22 Pa or ran for minutes
 GARBAGE = [
     dict(phi_deg=40.5, phi_w_deg=5.15, rho_kg_m3=147.8, cohesion_Pa=1.6, J=3.9e7,
          alpha_deg=66.8, height_m=0.0122, outlet_half_width_m=0.0015,

@@ -85,7 +85,7 @@ def test_hoop_stress_of_an_isotropic_field_is_the_pressure():
 
 def test_stability_index_and_jenike_comparison(res):
     from psarc.compare import compare_with_jenike
-    from psarc.loads import stability_index
+    from psarc.loads import stress_ratio_utilisation as stability_index
     J = mat.material_ratio_mohr_coulomb(40.0)
     T = mat.tensile_parameter(2000.0, 40.0)
     sigma_c = unconfined_yield_strength(2000.0, 40.0)

@@ -93,9 +93,9 @@ def test_index_from_field_converges_at_first_order_with_the_explicit_march():
 
 @pytest.mark.xfail(
     strict=True,
-    reason="issue 14: the explicit march's face hoop stress (J = 1) is 2.9e-2 off "
-    "the characteristics at the default grid (first order, no corner jump in this field, so "
-    "item 2's corner treatment alone may not fix it); the criterion uses the closed form (R-4)",
+    reason="the explicit march's face hoop stress (J = 1) is 2.9e-2 off the characteristics "
+    "at the default grid (first order; the jump-following grid keeps the wall stress, not the "
+    "face hoop stress, within 2e-2); the criterion uses the closed form (R-4)",
 )
 def test_explicit_face_hoop_within_1e_2_of_the_characteristics_at_the_default_grid():
     fe, _ = _field_index("explicit", 40, J=1.0)

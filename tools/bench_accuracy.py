@@ -477,8 +477,11 @@ def extreme_inputs() -> list[tuple[str, str, dict]]:
             ("n_arcs = 1 (given)", dict(n_arcs=1)),
         ]
         if silo:
-            items += [("H/b = 100", dict(height_m=100.0)), ("H/b = 1e4", dict(height_m=1e4)),
-                      ("b = 1e-6 m, H = 1e-5 m", dict(half_width_m=1e-6, height_m=1e-5))]
+            items += [("H/b = 100", dict(height_m=100.0)),
+                      ("H/b = 1e4 (H = 1 km, b = 0.1 m)", dict(height_m=1e3, half_width_m=0.1)),
+                      ("b = 1 mm, H = 1 cm (smallest lengths)",
+                       dict(half_width_m=1e-3, height_m=1e-2)),
+                      ("b = 1e-6 m (below the length bound)", dict(half_width_m=1e-6))]
         if "insert_base_radius_m" in names:
             # base edge of the default insert (apex 1.5 m, half-angle 30 deg) against the wall
             # of the default 20 deg hopper: it touches at 1.5 tan20 / (1 + tan20 / tan30)
@@ -494,14 +497,15 @@ def extreme_inputs() -> list[tuple[str, str, dict]]:
                 ("alpha = 58 deg", dict(alpha_deg=58.0)),
                 ("alpha = 60 deg (alpha + beta_p > 90)", dict(alpha_deg=60.0)),
                 ("alpha = 89 deg", dict(alpha_deg=89.0)),
-                ("outlet 1e-9 m", dict(outlet_half_width_m=1e-9)),
+                ("outlet 1 mm (smallest length)", dict(outlet_half_width_m=1e-3)),
+                ("outlet 1e-9 m (below the length bound)", dict(outlet_half_width_m=1e-9)),
                 ("apex_cutoff = 1e-12", dict(apex_cutoff=1e-12)),
                 ("uniform steps, apex_cutoff 1e-3", dict(spacing="uniform")),
                 ("uniform steps, outlet 0.3 m", dict(spacing="uniform", outlet_half_width_m=0.3)),
             ]
         if case in ANNULAR:   # slower accurate solver: the essential items
             keep = ("phi_w = 0", "phi_w = phi = 30", "phi = 0", "surcharge", "cohesion 1e7",
-                    "n_cells = 1", "n_cells = 5000", "insert base", "alpha = 58", "outlet 1e-9")
+                    "n_cells = 1", "n_cells = 5000", "insert base", "alpha = 58", "outlet")
             items = [it for it in items if it[0].startswith(keep)]
         rename = {"height_m": "silo_height_m", "n_arcs": "n_arcs_silo"}
         for label, p in items:
@@ -1026,12 +1030,15 @@ EXTREME_TEXT = r"""What the library does on each kind of input (the table above 
   of `H/b ~ 1/alpha`: 1 deg is fine, `1e-3` deg needs 1.7e7 geometric steps and is refused by the
   grid-size cap; `alpha` so small that the step ratio `1 - 0.9/c` rounds to 1 is handled with
   `log1p` (it divided by zero before) and refused the same way.
-- **Tall silos**: the step count grows linearly with `H/b` (4400 passive steps at 100, where both
-  solvers reach the deep-silo limit, section 5). `H/b = 1e4`: passive refused by the cap
-  (4.4e5 steps x 40 cells), active runs (5.9e4 steps, ~3 s explicit).
-- **Lengths outside ~1e-100 to 1e100 m** (or an apex cutoff below ~1e-100): the cell areas or
-  volumes would underflow to 0 or overflow (NaN in the march before); refused by
-  `psarc.grid.arc_grid` with a ValueError before anything is allocated.
+- **Tall silos**: the step count grows linearly with `H/b` (at `H/b = 100` both solvers reach
+  the deep-silo limit, section 5). `H/b = 1e4` (the tallest silo the length bounds allow on the
+  narrowest practical bin): passive refused by the grid-size cap, active runs (the table's step
+  counts).
+- **Lengths outside 1 mm to 1 km** (from a laboratory model to the largest structure): refused at
+  the boundary by the physical bound of `psarc.params` (a ValueError naming the input, the bound
+  and the value). Inside them nothing underflows; an apex cutoff so small that the cell volumes of
+  the last arcs would underflow is refused by `psarc.grid.check_normal_cells` before anything is
+  allocated.
 - **Large surcharge, high cohesion**: linear in the top value and in `T`; finite. The explicit
   error is proportional to the *effective* stress, so with `T >> rho g H` (e.g. `c = 1e3 Pa`,
   `phi = 1e-3 deg`: `T = 5.7e7 Pa`) it is amplified in the real stress `sigma = sigma' - T` by
@@ -1040,8 +1047,9 @@ EXTREME_TEXT = r"""What the library does on each kind of input (the table above 
 - **Active state towards a tiny outlet**: the stresses grow like a power of `r` without bound
   (no similarity field); the explicit first-order error of the exponent grows like
   `ln(r_top / r_end)` (differences of 10 to 20 % at 40 cells to `1e-12`).
-- **Tiny outlets**: geometric steps cost `log(r_top / r_end)`, so an outlet of 1e-9 m is ~3 times
-  the default step count; uniform steps to a small outlet are refused by the grid-size cap.
+- **Tiny outlets**: geometric steps cost `log(r_top / r_end)`, so the smallest outlet (1 mm)
+  costs only a few times the default step count; uniform steps to a small outlet are refused by the
+  grid-size cap.
 - **Grid inputs**: `n_cells = 1` is finite but its error is O(1) (one cell, and in an active
   hopper a single step of `r/r_top = 1e-3`): not a usable grid. `n_cells = 5000` is refused by
   the cap (~2.6e5 steps x 5000 cells). A given `n_arcs` above the Courant limit is refused by the
