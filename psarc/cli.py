@@ -379,26 +379,6 @@ def parse_sweep(text: str, spec: dict) -> tuple[str, list]:
     return name, values
 
 
-def summary_row(result) -> dict:
-    """One row of the sweep table: wall-stress extremes, the last arc, the solver's numbers."""
-    w = result.wall
-    k = int(np.argmax(w["sigma_w_Pa"].to_numpy()))
-    row = {"sigma_w_max_Pa": float(w["sigma_w_Pa"].iloc[k]),
-           "x_at_sigma_w_max_m": float(w["x_m"].iloc[k]),
-           "tau_w_max_Pa": float(w["tau_w_Pa"].max()),
-           "x_last_m": float(w["x_m"].iloc[-1]),
-           "sigma_w_last_Pa": float(w["sigma_w_Pa"].iloc[-1])}
-    for col in ("sigma_R_axis_Pa", "vertical_force_N"):
-        if col in w:
-            stem, unit = col.rsplit("_", 1)
-            row[f"{stem}_last_{unit}"] = float(w[col].iloc[-1])
-    for key, v in result.meta.items():
-        number = isinstance(v, (int, float)) and not isinstance(v, bool)
-        if key != "method" and (v is None or number):
-            row[key] = np.nan if v is None else v
-    return row
-
-
 def cmd_sweep(args) -> int:
     """A design study: :func:`psarc.sweep.sweep` over the Cartesian product of ``--param``."""
     from .sweep import SweepInterrupted, sweep, sweep_header

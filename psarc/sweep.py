@@ -33,30 +33,23 @@ from __future__ import annotations
 
 import itertools
 import math
-import os
 import signal
-import sys
-import tempfile
 import threading
-import time
 from collections import deque
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from .cases import CASES, get_case
-from .grid import check_courant
-from .material import wall_stresses
 from .output import files as pio
-from .params import resolutions
-from .scene import coefficients
-from .similarity import apex_meta
-from .solvers.chebyshev import interpolate_even
-from .solvers.march import explicit_march
-from .solvers.projected import spectral_wall_axis
-from .solvers.spectral import DEFAULT_MODES, solve_nodes
+from .output.files import ProgressBar  # re-exported (psarc.sweep.ProgressBar)
+from .solvers.projected import (
+    centred_wall_accurate,
+    centred_wall_explicit,
+    spectral_wall_at_heights,
+)
 
 #: Quantities of every case, computed from the wall of the solution (top arc first).
 WALL_QUANTITIES = {
@@ -95,7 +88,27 @@ REFUSAL = "refusal"
 
 
 def quantities_of(case: str, method: str = "explicit") -> tuple[str, ...]:
-    """Names of the quantities :func:`sweep` can compute for ``case`` by ``method``."""
+    """Names of the quantities :func:`sweep` can compute for ``case`` by ``method``.
+
+    Parameters
+    ----------
+    case : str
+        One of ``psarc.CASES``.
+    method : {"explicit", "accurate"}
+        The solver, as :func:`psarc.solve`.
+
+    Returns
+    -------
+    tuple of str
+        :data:`WALL_QUANTITIES`, the solver's facts (explicit: ``n_cells``, the arcs, the
+        largest Courant number ``max_courant``; accurate: ``n_modes``, ``error_estimate``) and
+        the case's own (``Result.meta``). The unit is the suffix of the name.
+
+    Examples
+    --------
+    >>> quantities_of("silo2d")[-3:]
+    ('n_cells', 'n_arcs', 'max_courant')
+    """
     if method == "explicit":
         grid = (("n_arcs_silo", "n_arcs_hopper") if case in ("silo_wedge2d", "silo_cone3d")
                 else ("n_arcs",))
@@ -108,13 +121,49 @@ def quantities_of(case: str, method: str = "explicit") -> tuple[str, ...]:
 
 
 def default_quantities(case: str, method: str = "explicit") -> tuple[str, ...]:
-    """The wall quantities, the error estimate (accurate) and the case's own loads."""
+    """The quantities of :func:`sweep` by default: the wall quantities, the error estimate
+    (accurate) and the case's own loads.
+
+    Parameters
+    ----------
+    case : str
+        One of ``psarc.CASES``.
+    method : {"explicit", "accurate"}
+        The solver, as :func:`psarc.solve`.
+
+    Returns
+    -------
+    tuple of str
+        :data:`WALL_QUANTITIES`, ``error_estimate`` (accurate), the insert forces (insert3d) or
+        ``max_stability_index`` (rathole3d); a subset of :func:`quantities_of`.
+
+    Examples
+    --------
+    >>> default_quantities("insert3d", "accurate")[-3:]
+    ('error_estimate', 'insert_vertical_force_N', 'insert_horizontal_force_half_N')
+    """
     return (tuple(WALL_QUANTITIES) + (("error_estimate",) if method == "accurate" else ())
             + _DEFAULT_CASE.get(case, ()))
 
 
 def height_column(x_m: float) -> str:
-    """Column of the wall normal stress at height ``x_m``: ``sigma_w_at_1.5m_Pa``."""
+    """Column of the wall normal stress at height ``x_m``: ``sigma_w_at_1.5m_Pa``.
+
+    Parameters
+    ----------
+    x_m : float
+        Height above the base (silo) or apex (hopper), as in ``wall_heights_m``. [m]
+
+    Returns
+    -------
+    str
+        The column name; the height as in the provenance lines (``2.0`` gives ``2``).
+
+    Examples
+    --------
+    >>> height_column(1.5), height_column(2.0)
+    ('sigma_w_at_1.5m_Pa', 'sigma_w_at_2m_Pa')
+    """
     return f"sigma_w_at_{pio.format_value(float(x_m))}m_Pa"
 
 
@@ -225,61 +274,18 @@ def _wall_summary(x, sigma_w, tau_w, axis_last, force_last, heights) -> dict:
     return out
 
 
-def _centred_explicit(scene, heights) -> dict:
-    """:func:`psarc.solve.solve_explicit` without its tables (the same numbers, bit for bit)."""
-
-    A, B, W, dr = coefficients(scene)
-    nu = check_courant(scene, A, B, dr)
-    sigma, _ = explicit_march(A, B, W, dr, np.full(scene.n_cells, scene.sigma_top_eff))
-    sw = sigma[:, -1]
-    sig_w, tau_w = wall_stresses(sw, scene.k_ratio * sw, scene.beta, scene.T)
-    force_last = scene.vessel_factor * np.sum(A * sigma, axis=1)[-1]
-    out = _wall_summary(scene.family.wall_height(scene.r), sig_w, tau_w, sigma[-1, 0] - scene.T,
-                        force_last, heights)
-    out.update({"n_cells": scene.n_cells, "n_arcs": int(dr.size), "max_courant": nu,
-                **apex_meta(scene)})
-    return out
-
-
-def _centred_accurate(scene, n_modes, heights) -> dict:
-    """:func:`psarc.solve.solve_accurate_result` without its tables: the wall and axis stresses
-    on every arc at two resolutions (:func:`spectral_wall_axis`), the last arc's cells for the
-    force."""
-    m1, m2 = resolutions(n_modes, DEFAULT_MODES)
-    coarse, _, _ = spectral_wall_axis(scene, m1)
-    fine, axis, last = spectral_wall_axis(scene, m2)
-    err = float(np.max(np.abs(fine - coarse)) / max(np.max(np.abs(fine)), 1e-300))
-    centres_last = interpolate_even(last[None, :], m2, scene.eta_centres)
-    A_last = scene.family.projected_area(scene.r[-1:], scene.eta_faces)
-    force_last = scene.vessel_factor * np.sum(A_last * centres_last, axis=1)[0]
-    sig_w, tau_w = wall_stresses(fine, scene.k_ratio * fine, scene.beta, scene.T)
-    out = _wall_summary(scene.family.wall_height(scene.r), sig_w, tau_w, axis[-1] - scene.T,
-                        force_last, ())
-    if heights:
-        out.update(_spectral_at_heights(scene, m2, heights))
-    out.update({"n_modes": m2, "error_estimate": err, **apex_meta(scene)})
-    return out
-
-
-def _spectral_at_heights(scene, m, heights) -> dict:
-    """Wall normal stress at the given heights from the spectral solution itself (one matrix
-    exponential per height, :func:`psarc.solvers.spectral.solve_nodes` on the arcs through them)."""
-    fam = scene.family
-    x_top, x_end = (float(v) for v in fam.wall_height(scene.r[[0, -1]]))
-    r_top, r_end = float(scene.r[0]), float(scene.r[-1])
-    out = {}
-    inside = sorted((h for h in heights if x_end <= h <= x_top), reverse=True)
-    for h in heights:
-        out[height_column(h)] = math.nan
-    if inside:
-        # the wall height is linear in the arc label (silo: x = r; hopper: x = r cos(alpha))
-        r_h = [r_end + (h - x_end) * (r_top - r_end) / (x_top - x_end) if x_top > x_end else r_top
-               for h in inside]
-        sub = replace(scene, r=np.array([r_top] + r_h))
-        wall_eff = interpolate_even(solve_nodes(sub, m), m, [1.0])[1:, 0]
-        sig_w, _ = wall_stresses(wall_eff, scene.k_ratio * wall_eff, scene.beta, scene.T)
-        for h, v in zip(inside, sig_w, strict=True):
-            out[height_column(h)] = float(v)
+def _centred(scene, method, n_modes, heights) -> dict:
+    """The quantities of a centred design without its tables (:mod:`psarc.solvers.projected`)."""
+    if method == "explicit":
+        w = centred_wall_explicit(scene)
+        out = _wall_summary(w.x, w.sigma_w, w.tau_w, w.axis_last, w.force_last, heights)
+    else:
+        w = centred_wall_accurate(scene, n_modes)
+        out = _wall_summary(w.x, w.sigma_w, w.tau_w, w.axis_last, w.force_last, ())
+        if heights:   # the spectral solution at the heights, not an interpolation of the arcs
+            at = spectral_wall_at_heights(scene, w.meta["n_modes"], heights)
+            out.update({height_column(h): float(v) for h, v in zip(heights, at, strict=True)})
+    out.update(w.meta)
     return out
 
 
@@ -297,13 +303,40 @@ def _from_result(res, heights) -> dict:
 
 def design_quantities(case: str, method: str, params: dict, quantities, heights=(),
                       n_modes=None) -> dict:
-    """The quantities of one design (raises the solver's ValueError if it is refused)."""
+    """The quantities of one design, as one row of :func:`sweep` computes them.
+
+    Parameters
+    ----------
+    case : str
+        One of ``psarc.CASES``.
+    method : {"explicit", "accurate"}
+        The solver, as :func:`psarc.solve`.
+    params : dict
+        The design's parameters, in the case's units (``psarc cases``); not checked here (the
+        solver checks them, :func:`sweep` checks its grid first).
+    quantities : sequence of str
+        Names from :func:`quantities_of`.
+    heights : sequence of float
+        Heights of the extra columns :func:`height_column` (NaN outside the wall). [m]
+    n_modes : int, optional
+        As :func:`psarc.solve` (accurate only).
+
+    Returns
+    -------
+    dict
+        Name -> value, the quantities then the height columns; NaN for a quantity the design
+        does not have. The unit is the suffix of each name.
+
+    Raises
+    ------
+    ValueError
+        The solver's, if it refuses the design (:func:`sweep` makes it a refused row).
+    """
     from .solve import build_scene, solve
 
     if case in CENTRED_CASES:
         scene = build_scene(case, **params)
-        got = (_centred_explicit(scene, heights) if method == "explicit"
-               else _centred_accurate(scene, n_modes, heights))
+        got = _centred(scene, method, n_modes, heights)
     else:
         got = _from_result(solve(case, method=method, n_modes=n_modes, **params), heights)
     return {q: got.get(q, math.nan) for q in list(quantities) + [height_column(h) for h in heights]}
@@ -343,98 +376,19 @@ def _worker_chunk(chunk) -> list:
     return _chunk_rows(_WORKER_CONFIG, chunk)
 
 
-# ---- progress, streaming ---------------------------------------------------------------------
-class ProgressBar:
-    """``[#####.....] 1200/10000 designs  850/s  10 s left`` on ``stream`` (default stderr),
-    redrawn at most every 0.2 s; drawn only on a terminal unless ``enabled=True``."""
-
-    def __init__(self, total: int, stream=None, enabled: bool | None = None, width: int = 30):
-        self.total = max(int(total), 1)
-        self.stream = sys.stderr if stream is None else stream
-        self.enabled = (getattr(self.stream, "isatty", lambda: False)() if enabled is None
-                        else bool(enabled))
-        self.width = width
-        self.start = time.perf_counter()
-        self._last = -math.inf
-
-    def update(self, done: int, force: bool = False) -> None:
-        now = time.perf_counter()
-        if not self.enabled or (not force and now - self._last < 0.2):
-            return
-        self._last = now
-        elapsed = now - self.start
-        rate = done / elapsed if elapsed > 0 else 0.0
-        left = (self.total - done) / rate if rate > 0 else math.inf
-        n = int(self.width * min(done, self.total) / self.total)
-        eta = f"{left:.0f} s left" if math.isfinite(left) else "-- s left"
-        self.stream.write(f"\r[{'#' * n}{'.' * (self.width - n)}] {done}/{self.total} designs "
-                          f"{rate:.0f}/s {eta}\x1b[K")
-        self.stream.flush()
-
-    def close(self, done: int) -> None:
-        if self.enabled:
-            self.update(done, force=True)
-            self.stream.write("\n")
-            self.stream.flush()
-
-
-def _header_names(columns, text_columns, force_unit):
-    return [c if c in text_columns else pio.unit_column(c, force_unit) for c in columns]
-
-
-class _signals_held:
-    """Hold SIGINT and SIGTERM (delivered on exit) around a write, where the platform allows."""
-
-    _held = {signal.SIGINT, signal.SIGTERM}
-
-    def __enter__(self):
-        self.ok = hasattr(signal, "pthread_sigmask")
-        if self.ok:
-            self.old = signal.pthread_sigmask(signal.SIG_BLOCK, self._held)
-
-    def __exit__(self, *exc):
-        if self.ok:
-            signal.pthread_sigmask(signal.SIG_SETMASK, self.old)
-
-
-class _CsvStream:
-    """Rows appended to a temporary file beside ``path``; :meth:`finish` moves it into place."""
-
-    def __init__(self, path, header_lines, columns, text_columns, force_unit, force):
-        self.path = Path(path)
-        pio.check_new_files([self.path], force)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        fd, self.tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".partial",
-                                        dir=self.path.parent)
-        self.fh = os.fdopen(fd, "w", encoding="utf-8", newline="")
-        self.columns = list(columns)
-        for line in header_lines:
-            self.fh.write(f"# {line}\n")
-        pd.DataFrame(columns=_header_names(columns, text_columns, force_unit)).to_csv(
-            self.fh, index=False, lineterminator="\n")
-
-    def write(self, rows) -> None:
-        text = pd.DataFrame.from_records(rows, columns=self.columns).to_csv(
-            index=False, header=False, lineterminator="\n")
-        with _signals_held():   # whole rows only: a signal waits until the chunk is written
-            self.fh.write(text)
-            self.fh.flush()
-
-    def finish(self, status: str) -> Path:
-        self.fh.write(f"# status: {status}\n")
-        self.fh.flush()
-        os.fsync(self.fh.fileno())
-        self.fh.close()
-        os.chmod(self.tmp, 0o644)
-        os.replace(self.tmp, self.path)
-        return self.path
-
-
 class SweepInterrupted(KeyboardInterrupt):
     """A sweep stopped before its last design (Ctrl-C, SIGTERM); the rows done so far are kept.
 
-    Attributes: ``done`` and ``total`` designs, ``path`` (the partial file, ``out=``) or
-    ``table`` (the rows done, in memory), ``reason``.
+    Attributes
+    ----------
+    done, total : int
+        Designs finished, and designs of the study.
+    reason : str
+        What stopped it (``"interrupted by SIGINT (Ctrl-C)"``, ``"interrupted by SIGTERM"``).
+    path : pathlib.Path or None
+        The partial file, its last line ``# status: interrupted ...`` (``out=``).
+    table : pandas.DataFrame or None
+        The rows done, in the order of the grid (in memory).
     """
 
     def __init__(self, done: int, total: int, reason: str, path=None, table=None):
@@ -588,10 +542,10 @@ def sweep(case: str, grid, *, method: str = "explicit", quantities=None, wall_he
     sink = None
     if out is not None:
         force_unit = "N" if case.endswith("3d") else "N/m"
-        sink = _CsvStream(out, sweep_header(case, method, params, designs.names, n_modes, header),
-                          columns, text_columns, force_unit, force)
+        lines = sweep_header(case, method, params, designs.names, n_modes, header)
+        sink = pio.CsvStream(out, lines, columns, text_columns, force_unit, force)
     kept = [] if sink is None else None
-    bar = ProgressBar(designs.count, enabled=progress)
+    bar = pio.ProgressBar(designs.count, enabled=progress)
     done = refused = 0
     reason = None
     old_term = None
@@ -674,7 +628,34 @@ def _run(cfg: _Config, designs: _Designs, jobs: int, chunk_size: int):
 
 
 def sweep_header(case: str, method: str, fixed: dict, swept, n_modes=None, extra=None) -> list:
-    """Provenance lines of a sweep file: program, case, method, fixed inputs, swept names."""
+    """Provenance lines of a sweep file: program, case, method, fixed inputs, swept names.
+
+    Parameters
+    ----------
+    case : str
+        One of ``psarc.CASES``.
+    method : {"explicit", "accurate"}
+        The solver.
+    fixed : dict
+        The parameters fixed for every design; the other unswept ones get their defaults.
+    swept : sequence of str
+        Names of the swept parameters (listed, not given a value).
+    n_modes : int, optional
+        Stated when given.
+    extra : dict, optional
+        Further ``key: value`` lines (``header=`` of :func:`sweep`).
+
+    Returns
+    -------
+    list of str
+        Lines without the ``#`` (:func:`psarc.output.files.provenance_lines`); inputs with
+        their units in brackets.
+
+    Examples
+    --------
+    >>> sweep_header("silo2d", "explicit", {"phi_deg": 30.0}, ["phi_w_deg"])[1:4]
+    ['case: silo2d (2D parallel-sided silo)', 'method: explicit', 'input: phi_deg = 30 [deg]']
+    """
     mod = get_case(case)
     units = {p.name: p.unit for p in mod.PARAMS}
     inputs = {p.name: fixed.get(p.name, p.default) for p in mod.PARAMS if p.name not in swept}

@@ -262,7 +262,8 @@ FULLY_DOCUMENTED = ("psarc.solvers.march", "psarc.solvers.spectral", "psarc.solv
                     "psarc.result", "psarc.material", "psarc.params", "psarc.reduction",
                     "psarc.similarity", "psarc.compare", "psarc.azimuthal", "psarc.geometry",
                     "psarc.solvers.projected", "psarc.annular", "psarc.annular_arcs",
-                    "psarc.rathole", "psarc.solvers.characteristics", "psarc.solvers.tracing")
+                    "psarc.rathole", "psarc.solvers.characteristics", "psarc.solvers.tracing",
+                    "psarc.sweep")
 
 
 def _overrides_builtin(qualname, fn):

@@ -51,8 +51,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 import psarc  # noqa: E402
-from psarc import accurate as acc  # noqa: E402
 from psarc.solve import build_scene  # noqa: E402
+from psarc.solvers import spectral as acc  # noqa: E402
 from psarc.sweep import CENTRED_CASES, sweep  # noqa: E402
 
 BEGIN, END = "<!-- bench_sweep:begin -->", "<!-- bench_sweep:end -->"
@@ -122,11 +122,32 @@ def sweep_rates(case, method, budget: float) -> dict:
     return {"n": n, "sweep1": r1, "sweep2": r2}
 
 
-def today_sweep_rate(case, method, n: int) -> float:
-    """The loop of ``psarc sweep`` before issue 16 (psarc/cli.py cmd_sweep): validate every
-    point, then solve each with its whole Result (field and hoop stress) and summarise it."""
-    from psarc.cli import summary_row
+def old_summary_row(result) -> dict:
+    """One row of the table of ``psarc sweep`` before issue 16 (``psarc.cli.summary_row`` of that
+    version, reproduced here for the measurement of the old command): the wall-stress extremes,
+    the last arc and the solver's numbers, from the whole Result."""
+    w = result.wall
+    k = int(np.argmax(w["sigma_w_Pa"].to_numpy()))
+    row = {"sigma_w_max_Pa": float(w["sigma_w_Pa"].iloc[k]),
+           "x_at_sigma_w_max_m": float(w["x_m"].iloc[k]),
+           "tau_w_max_Pa": float(w["tau_w_Pa"].max()),
+           "x_last_m": float(w["x_m"].iloc[-1]),
+           "sigma_w_last_Pa": float(w["sigma_w_Pa"].iloc[-1])}
+    for col in ("sigma_R_axis_Pa", "vertical_force_N"):
+        if col in w:
+            stem, unit = col.rsplit("_", 1)
+            row[f"{stem}_last_{unit}"] = float(w[col].iloc[-1])
+    for key, v in result.meta.items():
+        number = isinstance(v, (int, float)) and not isinstance(v, bool)
+        if key != "method" and (v is None or number):
+            row[key] = np.nan if v is None else v
+    return row
 
+
+def today_sweep_rate(case, method, n: int) -> float:
+    """The loop of ``psarc sweep`` before issue 16 (psarc/cli.py cmd_sweep of that version),
+    reproduced in this process: validate every point, then solve each with its whole Result
+    (field and hoop stress) and summarise it (:func:`old_summary_row`)."""
     base = BASE.get(case, {})
     pts = designs(case, n)
     t0 = time.perf_counter()
@@ -136,7 +157,7 @@ def today_sweep_rate(case, method, n: int) -> float:
     for d in pts:
         res = psarc.solve(case, method=method, **base, **d)
         _ = res.field
-        rows.append(summary_row(res))
+        rows.append(old_summary_row(res))
     return n / (time.perf_counter() - t0)
 
 
@@ -273,8 +294,8 @@ def section(res: dict, args) -> str:
     add("")
     add("Where the time goes, and what is left: the sweep of a centred case builds no table and "
         "marches the spectral solution projected on the wall and the axis "
-        "(`psarc.sweep.spectral_wall_axis`); what remains per design is the scene (the arcs, "
-        "`psarc.scene.arc_grid`), the two spectral systems, their condition numbers and "
+        "(`psarc.solvers.projected.spectral_wall_axis`); what remains per design is the scene "
+        "(the arcs, `psarc.scene.arc_grid`), the two spectral systems, their condition numbers and "
         "exponentials, at a few hundred microseconds of NumPy calls each. The annular cases "
         "(insert3d, rathole3d) and the vessels go through `psarc.solve` with the lazy field "
         "(`psarc.result.Lazy`): their cost is the march or the method of characteristics itself.")

@@ -23,8 +23,10 @@ import math
 import os
 import re
 import shutil
+import signal
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 import numpy as np
@@ -406,3 +408,137 @@ def emit(text: str) -> None:
 def say(*lines: str) -> None:
     """:func:`emit` the lines, each ending with a newline (``print`` to stdout, checked)."""
     emit("".join(f"{line}\n" for line in lines))
+
+
+# ---- streamed tables: progress, signals held around a write, a CSV file growing in chunks ------
+class ProgressBar:
+    """``[#####.....] 1200/10000 designs  850/s  10 s left`` on ``stream`` (default stderr),
+    redrawn at most every 0.2 s; drawn only on a terminal unless ``enabled=True``.
+
+    Parameters
+    ----------
+    total : int
+        Designs of the study (at least 1 is assumed).
+    stream : file-like, optional
+        Where to draw; default ``sys.stderr``.
+    enabled : bool, optional
+        Draw or not; default: if ``stream`` is a terminal.
+    width : int
+        Characters of the bar.
+    """
+
+    def __init__(self, total: int, stream=None, enabled: bool | None = None, width: int = 30):
+        self.total = max(int(total), 1)
+        self.stream = sys.stderr if stream is None else stream
+        self.enabled = (getattr(self.stream, "isatty", lambda: False)() if enabled is None
+                        else bool(enabled))
+        self.width = width
+        self.start = time.perf_counter()
+        self._last = -math.inf
+
+    def update(self, done: int, force: bool = False) -> None:
+        """Redraw with ``done`` designs finished, the rate [1/s] and the time left [s].
+
+        Parameters
+        ----------
+        done : int
+            Designs finished so far.
+        force : bool
+            Redraw even within 0.2 s of the last redraw.
+        """
+        now = time.perf_counter()
+        if not self.enabled or (not force and now - self._last < 0.2):
+            return
+        self._last = now
+        elapsed = now - self.start
+        rate = done / elapsed if elapsed > 0 else 0.0
+        left = (self.total - done) / rate if rate > 0 else math.inf
+        n = int(self.width * min(done, self.total) / self.total)
+        eta = f"{left:.0f} s left" if math.isfinite(left) else "-- s left"
+        self.stream.write(f"\r[{'#' * n}{'.' * (self.width - n)}] {done}/{self.total} designs "
+                          f"{rate:.0f}/s {eta}\x1b[K")
+        self.stream.flush()
+
+    def close(self, done: int) -> None:
+        """Draw the final state and end the line (nothing if disabled).
+
+        Parameters
+        ----------
+        done : int
+            Designs finished.
+        """
+        if self.enabled:
+            self.update(done, force=True)
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def _header_names(columns, text_columns, force_unit):
+    return [c if c in text_columns else unit_column(c, force_unit) for c in columns]
+
+
+class signals_held:
+    """Hold SIGINT and SIGTERM (delivered on exit) around a write, where the platform allows."""
+
+    _held = {signal.SIGINT, signal.SIGTERM}
+
+    def __enter__(self):
+        self.ok = hasattr(signal, "pthread_sigmask")
+        if self.ok:
+            self.old = signal.pthread_sigmask(signal.SIG_BLOCK, self._held)
+
+    def __exit__(self, *exc):
+        if self.ok:
+            signal.pthread_sigmask(signal.SIG_SETMASK, self.old)
+
+
+class CsvStream:
+    """A CSV table written in chunks: rows appended to a temporary file beside ``path``,
+    :meth:`finish` writes the status line and moves it into place (memory stays flat).
+
+    Parameters
+    ----------
+    path : str or path
+        The table's file; an existing one is refused unless ``force``.
+    header_lines : sequence of str
+        Provenance lines, written with ``# `` (:func:`provenance_lines`).
+    columns : sequence of str
+        Library column names, in the order of the values of a row.
+    text_columns : set of str
+        Columns without a unit (choices, reasons).
+    force_unit : str
+        Unit of ``*_N`` columns (:func:`unit_column`).
+    force : bool
+        Overwrite an existing ``path``.
+    """
+
+    def __init__(self, path, header_lines, columns, text_columns, force_unit, force):
+        self.path = Path(path)
+        check_new_files([self.path], force)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        fd, self.tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".partial",
+                                        dir=self.path.parent)
+        self.fh = os.fdopen(fd, "w", encoding="utf-8", newline="")
+        self.columns = list(columns)
+        for line in header_lines:
+            self.fh.write(f"# {line}\n")
+        pd.DataFrame(columns=_header_names(columns, text_columns, force_unit)).to_csv(
+            self.fh, index=False, lineterminator="\n")
+
+    def write(self, rows) -> None:
+        """Append ``rows`` (tuples in the order of the columns), whole or not at all."""
+        text = pd.DataFrame.from_records(rows, columns=self.columns).to_csv(
+            index=False, header=False, lineterminator="\n")
+        with signals_held():   # whole rows only: a signal waits until the chunk is written
+            self.fh.write(text)
+            self.fh.flush()
+
+    def finish(self, status: str) -> Path:
+        """End with ``# status: <status>``, sync, and move the file into place; its path."""
+        self.fh.write(f"# status: {status}\n")
+        self.fh.flush()
+        os.fsync(self.fh.fileno())
+        self.fh.close()
+        os.chmod(self.tmp, 0o644)
+        os.replace(self.tmp, self.path)
+        return self.path
