@@ -75,19 +75,35 @@ def mc_utilisation(sigma_R_eff, sigma_theta_eff, sigma_phi_eff, J: float):
         raise ValueError(f"J must be finite and at least 1 (sigma_1'/sigma_3' at yield), got {J!r}")
     a, b, c = np.broadcast_arrays(*(np.asarray(v, dtype=float)
                                     for v in (sigma_R_eff, sigma_theta_eff, sigma_phi_eff)))
-    s1 = np.maximum(np.maximum(a, b), c)
-    s3 = np.minimum(np.minimum(a, b), c)
-    nan = np.isnan(s1) | np.isnan(s3)
-    s1c, s3c = np.maximum(s1, 0.0), np.maximum(s3, 0.0)
-    positive = s1c > 0.0
+    shape = a.shape
+    # copies: the computation below works in its arguments' memory
+    flat = (np.array(v, dtype=float).reshape(-1) for v in (a, b, c))
+    return _utilisation(*flat, J).reshape(shape)
+
+
+def _utilisation(a, b, c, J: float):
+    """:func:`mc_utilisation` of flat arrays ``a, b, c``, computed in their memory (they are
+    overwritten; the result is ``c``): the same operations, in the same order, without a
+    temporary array per step."""
+    s1 = np.maximum(a, b)                      # NaN where a stress is NaN (and s3 too)
+    np.maximum(s1, c, out=s1)
+    np.minimum(a, b, out=a)
+    s3 = np.minimum(a, c, out=a)
+    apex = ~(s1 > 0.0) & ~np.isnan(s1)         # no compression: tension (apex) or stress-free
+    at_apex = np.where(s3[apex] < 0.0, 1.0, 0.0)
+    s3c = np.maximum(s3, 0.0, out=b)
+    s1c = np.maximum(s1, 0.0, out=s1)
     # sin of the mobilised friction angle, 1 at the apex (all effective tension)
-    mobilised = np.where(positive, (s1c - s3c) / np.where(positive, s1c + s3c, 1.0),
-                         np.where(s3 < 0.0, 1.0, 0.0))
+    mobilised = np.subtract(s1c, s3c, out=c)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        np.divide(mobilised, np.add(s1c, s3c, out=s1c), out=mobilised)
+    mobilised[apex] = at_apex
     if J == 1.0:   # no strength: isotropic (to rounding) is at yield, any deviator beyond
-        u = 1.0 + np.where(mobilised <= 1e-9, 0.0, mobilised)
-    else:
-        u = mobilised * (J + 1.0) / (J - 1.0)
-    return np.where(nan, np.nan, u)
+        mobilised[mobilised <= 1e-9] = 0.0
+        mobilised += 1.0
+        return mobilised
+    np.multiply(mobilised, J + 1.0, out=mobilised)
+    return np.divide(mobilised, J - 1.0, out=mobilised)
 
 
 def admissibility(field: pd.DataFrame, T: float, J: float) -> tuple[np.ndarray, dict]:
@@ -114,8 +130,10 @@ def admissibility(field: pd.DataFrame, T: float, J: float) -> tuple[np.ndarray, 
         and ``mc_utilisation_warning``: a one-line sentence, or an empty string where the
         whole field is within the strength.
     """
-    u = mc_utilisation(field["sigma_R_Pa"].to_numpy() + T, field["sigma_theta_Pa"].to_numpy() + T,
-                       field["sigma_phi_Pa"].to_numpy() + T, J)
+    if not (J >= 1.0 and math.isfinite(J)):
+        mc_utilisation(1.0, 1.0, 1.0, J)   # raises the ValueError naming J
+    u = _utilisation(*(field[c].to_numpy() + T for c in ("sigma_R_Pa", "sigma_theta_Pa",
+                                                           "sigma_phi_Pa")), J)
     known = ~np.isnan(u)
     meta: dict = {"mc_utilisation_warning": ""}
     if not known.any():

@@ -26,8 +26,16 @@ import pandas as pd
 
 from .geometry import SILO, CentredFamily
 from .material import check_state
-from .solvers.chebyshev import interpolate_parity, parity_diff_matrices
-from .solvers.spectral import DEFAULT_MODES, semi_discrete_system, solve_nodes
+from .solvers.chebyshev import (
+    interpolate_parity,
+    parity_diff_matrices,
+)
+from .solvers.spectral import (
+    DEFAULT_MODES,
+    horizontal_balance_operators,
+    semi_discrete_system,
+    solve_nodes,
+)
 
 CLOSURES = ("haar_von_karman", "rankine", "mean", "conical_yield")
 
@@ -148,6 +156,10 @@ def horizontal_divergence(family: CentredFamily, k_ratio: float, r, eta, sigma, 
 def horizontal_residual_spectral(scene, eta, n_modes: int | None = None, nodes=None):
     """Plane-strain horizontal-balance residual on every arc of a scene, spectral. [Pa/m]
 
+    :func:`horizontal_divergence` of the spectral solution (:func:`spectral_derivatives`),
+    evaluated as one matrix product of the node values
+    (:func:`psarc.solvers.spectral.horizontal_balance_operators`).
+
     Parameters
     ----------
     scene : psarc.scene.Scene
@@ -166,9 +178,19 @@ def horizontal_residual_spectral(scene, eta, n_modes: int | None = None, nodes=N
     """
     m = DEFAULT_MODES + max(4, DEFAULT_MODES // 2) if n_modes is None else int(n_modes)
     nodes = solve_nodes(scene, m) if nodes is None else nodes
-    sig, d_dr, d_deta = spectral_derivatives(scene.family, scene.k_ratio, scene.gamma, scene.r,
-                                             nodes, eta)
-    return horizontal_divergence(scene.family, scene.k_ratio, scene.r, eta, sig, d_dr, d_deta)
+    ops = horizontal_balance_operators(scene.family, scene.k_ratio, scene.gamma, scene.r,
+                                       nodes.shape[1], eta)
+    out = _applied(nodes, ops, "div")
+    out /= ops["L"][:, None]
+    return out
+
+
+def _applied(nodes, ops, name):
+    """``nodes @ ops[name]`` plus its rank-one forcing ``g f^T``, in one array. [Pa or Pa]"""
+    out = nodes @ ops[name]
+    g, f = ops[f"{name}_forcing"]
+    out += np.multiply.outer(g, f)
+    return out
 
 
 def spectral_derivatives(family: CentredFamily, k_ratio: float, gamma: float, r, nodes, eta):
@@ -237,9 +259,9 @@ def sigma_phi_spectral(scene, eta, n_modes: int | None = None, nodes=None):
     """
     m = DEFAULT_MODES + max(4, DEFAULT_MODES // 2) if n_modes is None else int(n_modes)
     nodes = solve_nodes(scene, m) if nodes is None else nodes
-    sig, d_dr, d_deta = spectral_derivatives(scene.family, scene.k_ratio, scene.gamma, scene.r,
-                                             nodes, eta)
-    return sigma_phi_equilibrium(scene.family, scene.k_ratio, scene.r, eta, sig, d_dr, d_deta)
+    ops = horizontal_balance_operators(scene.family, scene.k_ratio, scene.gamma, scene.r,
+                                       nodes.shape[1], eta)
+    return _applied(nodes, ops, "hoop")
 
 
 def sigma_phi_finite_difference(scene, eta, sigma):

@@ -16,16 +16,74 @@ import numpy as np
 import pandas as pd
 
 from . import material as mat
+from .annular_arcs import LINE, unit_normal
 from .azimuthal import haar_von_karman, hoop_stress_equilibrium
 from .solvers.characteristics import ODE_ERROR_FACTOR, RTOL
 from .solvers.chebyshev import barycentric
 
-
 # ---- insert ------------------------------------------------------------------------------
+INSERT_PIECES = ("apex zone", "insert")
+
+
+def _piece_index(fam, t):
+    """Index into ``fam.pieces`` of the piece of each label (at a shared end the lower piece,
+    as :meth:`psarc.annular.AnnularFamily.piece_of`), vectorised."""
+    t = np.asarray(t, dtype=float)
+    out = np.full(t.shape, -1)
+    for j, p in enumerate(fam.pieces):   # later (lower) pieces take precedence at shared ends
+        tol = 1e-12 * max(1.0, abs(p.t_hi))
+        out[(t >= p.t_lo - tol) & (t <= p.t_hi + tol)] = j
+    if np.any(out < 0):
+        fam.piece_of(float(t[np.argmax(out < 0)]))   # raises the ValueError naming the label
+    return out
+
+
 def _insert_rows(scene):
     """Arcs whose inner end lies on the insert (apex zone and insert pieces)."""
-    fam = scene.family
-    return np.array([fam.piece_of(float(t)).name in ("apex zone", "insert") for t in scene.r])
+    names = np.array([p.name for p in scene.family.pieces])
+    return np.isin(names[_piece_index(scene.family, scene.r)], INSERT_PIECES)
+
+
+def _inner_ends(fam, t):
+    r"""Inner end ``(z, x)`` and inner angle ``theta_a`` of the arcs ``t``, in closed form on the
+    insert's pieces (docs/theory-insert.md I-3).
+
+    On a line piece the arc meets the line ``Q0 + l d`` at the fixed angle ``theta_c``:
+    ``r e_w - l d - R (n(theta_w) - n(theta_c)) = Q0`` is linear in ``(l, R)``
+    (:func:`psarc.annular_arcs.closed_form_line_arc`). On the pencil of the apex zone the arc
+    passes through the wall point ``W = r_p e_w`` with the wall angle and meets the line at
+    ``l = t_hi - t``: with ``D = Q - W`` the circle through both has
+    :math:`R = -|D|^2 / (2\,n_w \cdot D)` and the inner normal ``n(theta_a) = D / R + n_w``.
+    The same numbers as the family's arcs (:meth:`psarc.annular.AnnularFamily.points` at
+    ``eta = 0``) to rounding, without a Newton solve per label; other pieces are the family's.
+    """
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    z, x, th = np.empty(t.shape), np.empty(t.shape), np.empty(t.shape)
+    e_w = np.array([math.sin(fam.alpha), math.cos(fam.alpha)])
+    n_w = unit_normal(fam.theta_w, fam.s)
+    index = _piece_index(fam, t)
+    for j, p in enumerate(fam.pieces):
+        sel = index == j
+        if not np.any(sel):
+            continue
+        if p.name not in INSERT_PIECES:
+            zp, xp = fam.points(t[sel], np.array([0.0]))
+            z[sel], x[sel] = zp[:, 0], xp[:, 0]
+            th[sel] = fam.theta(np.array([0.0]), t[sel])[:, 0]
+            continue
+        q0, d = np.asarray(p.origin, dtype=float), np.asarray(p.direction, dtype=float)
+        if p.kind == LINE:
+            A = np.column_stack([d, n_w - unit_normal(p.theta_c, fam.s)])
+            l = np.linalg.solve(A, (p.wall_label(t[sel])[:, None] * e_w - q0).T)[0]
+            th[sel] = p.theta_c
+        else:
+            l = p.t_hi - t[sel]
+            D = q0 + l[:, None] * d - p.shift * e_w
+            R = -np.sum(D * D, axis=1) / (2.0 * (D @ n_w))
+            n = D / R[:, None] + n_w
+            th[sel] = np.arctan2(n[:, 0], fam.s * n[:, 1])
+        z[sel], x[sel] = q0[0] + l * d[0], q0[1] + l * d[1]
+    return z, x, th
 
 
 def insert_stresses(sigma_R_eff, sigma_theta_eff, contact_rad, T=0.0):
@@ -92,12 +150,9 @@ def insert_surface(scene, t, sigma_R_eff) -> dict:
         ``l_m`` (slant distance from the insert apex), ``z_m``, ``x_m``, ``psi_rad``,
         ``sigma_n_Pa``, ``tau_Pa``, ``p_v_Pa`` (downward), ``p_h_Pa`` (inward).
     """
-    fam = scene.family
     q_a, d, a_i = _insert_line(scene)
-    t = np.atleast_1d(np.asarray(t, dtype=float))
-    zq, xq = fam.points(t, np.array([0.0]))
-    zq, xq = zq[:, 0], xq[:, 0]
-    psi = -fam.theta(np.array([0.0]), t)[:, 0] - a_i
+    zq, xq, theta_a = _inner_ends(scene.family, t)
+    psi = -theta_a - a_i
     sr = np.asarray(sigma_R_eff, dtype=float)
     sig_n, tau = insert_stresses(sr, scene.k_ratio * sr, psi, scene.T)
     return {"l_m": (zq - q_a[0]) * d[0] + (xq - q_a[1]) * d[1], "z_m": zq, "x_m": xq,
@@ -176,7 +231,10 @@ def insert_forces_accurate(scene, inner_regions) -> dict:
     v1, v2 = float(np.sum(fv1)), float(np.sum(fv2))
     # cumulative from the apex (the highest label) down to each arc: the sub-intervals above it
     tol = 1e-12 * max(1.0, float(np.max(np.abs(arcs))))
-    cumulative = np.array([float(np.sum(fv2[lows >= ti - tol])) for ti in arcs])
+    order = np.argsort(lows, kind="stable")[::-1]                 # highest sub-interval first
+    running = np.concatenate([[0.0], np.cumsum(fv2[order])])
+    above = lows.size - np.searchsorted(lows[order][::-1], arcs - tol, side="left")
+    cumulative = running[above]
     err = max(abs(v2 - v1) / max(abs(v2), 1e-300), abs(h2 - h1) / max(abs(h2), 1e-300))
     # the two interpolants share the tracer's tolerance: the same floor as the wall estimate
     err = max(err, ODE_ERROR_FACTOR * RTOL)
@@ -237,7 +295,7 @@ def insert_table(scene, sigma_eff, slices, inner_eff=None) -> pd.DataFrame:
         )
     return pd.DataFrame({
         "arc": rows, "l_m": l, "z_m": zq, "x_m": xq,
-        "piece": [fam.piece_of(float(ti)).name for ti in t],
+        "piece": [fam.pieces[j].name for j in _piece_index(fam, t)],
         "contact_deg": np.degrees(psi),
         "sigma_R_Pa": sr - scene.T, "sigma_theta_Pa": st - scene.T,
         "sigma_n_Pa": sig_n, "tau_Pa": tau,

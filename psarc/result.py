@@ -174,6 +174,13 @@ for _name in LAZY_TABLES:
 del _name
 
 
+def _frame(columns: dict) -> pd.DataFrame:
+    """A DataFrame that keeps the given arrays as its columns, without stacking them into one
+    block (a copy of the whole table, and its fresh pages, at tens of thousands of rows).
+    Every array must be new, owned by the table alone."""
+    return pd.DataFrame(columns, copy=False)
+
+
 def wall_table(scene: Scene, sigma_wall_eff, sigma_axis_eff, force_half) -> pd.DataFrame:
     """Wall table from effective radial stresses at the wall and on the axis, per arc.
 
@@ -209,7 +216,7 @@ def wall_table(scene: Scene, sigma_wall_eff, sigma_axis_eff, force_half) -> pd.D
     })
 
 
-def field_table(scene: Scene, eta, sigma_eff) -> pd.DataFrame:
+def field_table(scene: Scene, eta, sigma_eff, extra=None) -> pd.DataFrame:
     """Field table on the points ``eta`` (one per column of ``sigma_eff``) of every arc.
 
     Parameters
@@ -220,6 +227,9 @@ def field_table(scene: Scene, eta, sigma_eff) -> pd.DataFrame:
         The points across each arc, one per column of ``sigma_eff``. [-]
     sigma_eff : ndarray, shape (n_arcs + 1, len(eta))
         Effective radial stress. [Pa]
+    extra : dict of str -> ndarray, optional
+        Further columns (e.g. ``sigma_phi_Pa``), each of the shape of ``sigma_eff``, added
+        after the others.
 
     Returns
     -------
@@ -230,17 +240,26 @@ def field_table(scene: Scene, eta, sigma_eff) -> pd.DataFrame:
     r = scene.r
     n_rows, n = sigma_eff.shape
     z, x = fam.points(r, eta)
-    return pd.DataFrame({
+    flat = np.ravel(sigma_eff)
+    sigma_theta = np.multiply(flat, scene.k_ratio)
+    sigma_theta -= scene.T
+    return _frame({
         "arc": np.repeat(np.arange(n_rows), n),
-        "cell": np.tile(np.arange(n), n_rows),
+        "cell": _tiled(np.arange(n), n_rows),
         "r_m": np.repeat(r, n),
-        "eta": np.tile(eta, n_rows),
-        "theta_rad": np.tile(fam.theta(eta), n_rows),
+        "eta": _tiled(np.asarray(eta, dtype=float), n_rows),
+        "theta_rad": _tiled(fam.theta(eta), n_rows),
         "z_m": z.ravel(),
         "x_m": x.ravel(),
-        "sigma_R_Pa": sigma_eff.ravel() - scene.T,
-        "sigma_theta_Pa": scene.k_ratio * sigma_eff.ravel() - scene.T,
+        "sigma_R_Pa": flat - scene.T,
+        "sigma_theta_Pa": sigma_theta,
+        **{k: np.ravel(v) for k, v in (extra or {}).items()},
     })
+
+
+def _tiled(row, n_rows: int):
+    """``np.tile(row, n_rows)`` in one new array."""
+    return np.broadcast_to(row, (n_rows, row.size)).reshape(-1)
 
 
 def slices_table(scene: Scene, force_half, W, dr, wall_flux, arc0: int = 0) -> pd.DataFrame:
@@ -345,7 +364,7 @@ def annular_field_table(scene: Scene, sigma_eff) -> pd.DataFrame:
         if n_rows >= 3 and n >= 3
         else np.full((n_rows, n), np.nan)
     )
-    return pd.DataFrame({
+    return _frame({
         "arc": np.repeat(np.arange(n_rows), n),
         "cell": np.tile(np.arange(n), n_rows),
         "r_m": np.repeat(fam.wall_label(t), n),

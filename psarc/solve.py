@@ -182,11 +182,9 @@ def solve_explicit(scene: Scene) -> Result:
             "max_courant": nu, **apex_meta(scene)}
 
     def make_field():  # on first access of Result.field (psarc.result.Lazy)
-        field = field_table(scene, scene.eta_centres, sigma)
-        if scene.family.axisymmetric:  # hoop stress, horizontal balance (docs/theory-3d.md 1)
-            field["sigma_phi_Pa"] = (sigma_phi_finite_difference(scene, scene.eta_centres, sigma)
-                                     .ravel() - scene.T)
-        return field
+        extra = ({"sigma_phi_Pa": sigma_phi_finite_difference(scene, scene.eta_centres, sigma)
+                  - scene.T} if scene.family.axisymmetric else None)  # docs/theory-3d.md 1
+        return field_table(scene, scene.eta_centres, sigma, extra)
 
     return Result(case=scene.case, wall=wall_table(scene, sigma[:, -1], sigma[:, 0], force),
                   field=Lazy(make_field), scene=scene, meta=meta,
@@ -220,14 +218,13 @@ def solve_accurate_result(scene: Scene, n_modes: int | None = None) -> Result:
     }
 
     def make_field():  # on first access of Result.field (psarc.result.Lazy)
-        field = field_table(scene, scene.eta_centres, sol["sigma"])
         if scene.family.axisymmetric:  # hoop stress, horizontal balance (docs/theory-3d.md 1)
-            field["sigma_phi_Pa"] = (sigma_phi_spectral(scene, scene.eta_centres, sol["n_modes"],
-                                                        nodes=sol["nodes"]).ravel() - scene.T)
+            extra = {"sigma_phi_Pa": sigma_phi_spectral(scene, scene.eta_centres, sol["n_modes"],
+                                                        nodes=sol["nodes"]) - scene.T}
         else:  # the plane-strain model's horizontal-balance residual (docs/theory-3d.md 1.7a)
-            field["horizontal_residual_Pa_m"] = horizontal_residual_spectral(
-                scene, scene.eta_centres, sol["n_modes"], nodes=sol["nodes"]).ravel()
-        return field
+            extra = {"horizontal_residual_Pa_m": horizontal_residual_spectral(
+                scene, scene.eta_centres, sol["n_modes"], nodes=sol["nodes"])}
+        return field_table(scene, scene.eta_centres, sol["sigma"], extra)
 
     return Result(case=scene.case, wall=wall_table(scene, sol["wall"], sol["axis"], force),
                   field=Lazy(make_field), scene=scene, meta=meta)

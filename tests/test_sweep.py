@@ -329,3 +329,51 @@ def test_the_projected_spectral_march_on_every_path(case, kw):
                    ("vertical_force_last_N", "vertical_force_N")):
         want = w[col].max() if q.endswith("max_Pa") else w[col].iloc[-1]
         assert t[q].iloc[0] == pytest.approx(want, rel=1e-12), q
+
+
+# ---- the fast paths against the reference implementations -------------------------------------
+@pytest.mark.parametrize("case,kw", [("cone3d", {}), ("cone3d", {"state": "active"}),
+                                     ("silo3d", {}), ("wedge2d", {}), ("silo2d", {})])
+def test_the_hoop_stress_matrices_are_the_chain_rule_of_the_horizontal_balance(case, kw):
+    from psarc.azimuthal import (
+        horizontal_divergence,
+        horizontal_residual_spectral,
+        sigma_phi_equilibrium,
+        sigma_phi_spectral,
+        spectral_derivatives,
+    )
+    from psarc.solve import build_scene
+    from psarc.solvers.spectral import solve_nodes
+
+    scene = build_scene(case, **kw)
+    m = 36
+    nodes = solve_nodes(scene, m)
+    eta = np.concatenate([scene.eta_centres, [1.0]])
+    sig, d_dr, d_deta = spectral_derivatives(scene.family, scene.k_ratio, scene.gamma, scene.r,
+                                             nodes, eta)
+    hoop = sigma_phi_equilibrium(scene.family, scene.k_ratio, scene.r, eta, sig, d_dr, d_deta)
+    div = horizontal_divergence(scene.family, scene.k_ratio, scene.r, eta, sig, d_dr, d_deta)
+    # the same derivatives grouped differently: the round-off of spectral differentiation
+    # (m^2 eps ~ 3e-13) is all that separates them
+    got = sigma_phi_spectral(scene, eta, m, nodes=nodes)
+    assert np.max(np.abs(got - hoop)) <= 1e-11 * np.max(np.abs(hoop))
+    got = horizontal_residual_spectral(scene, eta, m, nodes=nodes)
+    assert np.max(np.abs(got - div)) <= 1e-10 * np.max(np.abs(div))
+
+
+def test_the_insert_contacts_in_closed_form_are_the_family_arcs():
+    from psarc.loads import INSERT_PIECES, _inner_ends
+    from psarc.solve import build_scene
+
+    for kw in ({}, {"state": "active"}, {"insert_base_radius_m": 0.25}, {"alpha_deg": 30.0}):
+        fam = build_scene("insert3d", **kw).family
+        for p in fam.pieces:
+            if p.name not in INSERT_PIECES:
+                continue
+            t = np.linspace(p.t_lo, p.t_hi, 9)
+            z, x, th = _inner_ends(fam, t)
+            z_ref, x_ref = fam.points(t, np.array([0.0]))
+            th_ref = fam.theta(np.array([0.0]), t)[:, 0]
+            assert np.allclose(z, z_ref[:, 0], rtol=0, atol=1e-14)
+            assert np.allclose(x, x_ref[:, 0], rtol=0, atol=1e-14)
+            assert np.allclose(th, th_ref, rtol=0, atol=1e-13)

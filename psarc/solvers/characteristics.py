@@ -491,30 +491,54 @@ def field_values(plan, t, eta):
     numpy.ndarray
         The stress ``sigma`` at each point (NaN outside every region). [Pa]
     """
-    t = np.asarray(t, dtype=float)
-    eta = np.asarray(eta, dtype=float)
+    t = np.asarray(t, dtype=float).ravel()
+    eta = np.asarray(eta, dtype=float).ravel()
     out = np.full(t.size, np.nan)
     done = np.zeros(t.size, dtype=bool)
+    # a field repeats each arc's label once per cell: the interpolation in t, and the region's
+    # bounds (a Newton-Raphson solve at a corner characteristic), on the distinct labels only
+    labels, inv = np.unique(t, return_inverse=True)
     for entry in plan:
         reg = entry["reg"]
         if "field" not in entry:
             continue
         x, w, xi, wi, vals = entry["field"]
-        sel = np.nonzero(reg.contains(t, eta) & ~done)[0]
+        tol = 1e-12 * max(1.0, abs(reg.hi))
+        in_t = (labels >= reg.lo - tol) & (labels <= reg.hi + tol)
+        if not np.any(in_t):
+            continue
+        ul = labels[in_t]
+        lo_u, hi_u = reg.bounds(ul)
+        index = np.full(labels.size, -1)
+        index[in_t] = np.arange(ul.size)
+        at = index[inv]                               # each point's distinct label, or -1
+        cand = np.nonzero((at >= 0) & ~done)[0]
+        at = at[cand]
+        e = eta[cand]
+        inside = (e >= lo_u[at] - 1e-12) & (e <= hi_u[at] + 1e-12)
+        sel, at = cand[inside], at[inside]
         if sel.size == 0:
             continue
         V = vals.reshape(x.size, xi.size)
-        Vt = barycentric(V.T, x, w, reg.var(t[sel]))    # (n_xi, n_sel)
-        lo_e, hi_e = reg.bounds(t[sel])
-        width = np.maximum(hi_e - lo_e, 1e-300)
-        s = (eta[sel] - lo_e) / width
-        diff = s[:, None] - xi[None, :]
-        exact = np.abs(diff) < 1e-15
-        diff[exact] = 1.0
-        c = wi[None, :] / diff
-        val = np.sum(c * Vt.T, axis=1) / np.sum(c, axis=1)
-        hit = exact.any(axis=1)
-        val[hit] = Vt.T[hit][exact[hit]]
+        Vt = barycentric(V.T, x, w, reg.var(ul)).T    # (n_labels, n_xi)
+        width = np.maximum(hi_u - lo_u, 1e-300)
+        s = (eta[sel] - lo_u[at]) / width[at]
+        val = np.empty(sel.size)
+        for a in range(0, sel.size, _FIELD_CHUNK):    # bounded temporaries: (chunk x n_xi)
+            b = min(a + _FIELD_CHUNK, sel.size)
+            diff = s[a:b, None] - xi[None, :]
+            exact = np.abs(diff) < 1e-15
+            diff[exact] = 1.0
+            c = wi[None, :] / diff
+            rows = Vt[at[a:b]]
+            v = np.sum(c * rows, axis=1) / np.sum(c, axis=1)
+            hit = exact.any(axis=1)
+            v[hit] = rows[hit][exact[hit]]
+            val[a:b] = v
         out[sel] = val
         done[sel] = True
     return out
+
+
+#: Points of :func:`field_values` interpolated across the arcs at a time.
+_FIELD_CHUNK = 2048

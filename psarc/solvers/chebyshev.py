@@ -19,9 +19,19 @@ References
 """
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 
+def _frozen(*arrays):
+    """The arrays made read-only: the cached results below are shared by every caller."""
+    for a in arrays:
+        a.flags.writeable = False
+    return arrays if len(arrays) > 1 else arrays[0]
+
+
+@functools.lru_cache(maxsize=64)
 def first_kind(n: int):
     r"""The ``n`` first-kind Chebyshev points on [-1, 1] (descending) and their weights.
 
@@ -45,7 +55,7 @@ def first_kind(n: int):
     """
     k = np.arange(n)
     angle = (2 * k + 1) * np.pi / (2 * n)
-    return np.cos(angle), (-1.0) ** k * np.sin(angle)
+    return _frozen(np.cos(angle), (-1.0) ** k * np.sin(angle))
 
 
 def half_nodes(m: int):
@@ -62,7 +72,8 @@ def half_nodes(m: int):
     Returns
     -------
     nodes, full, weights : ndarray
-        The ``m`` positive points, the full set of ``2m`` points and its barycentric weights.
+        The ``m`` positive points, the full set of ``2m`` points and its barycentric weights
+        (read-only: cached).
     """
     full, weights = first_kind(2 * m)
     return full[:m], full, weights
@@ -134,6 +145,7 @@ def diff_matrix(x, w):
     return D
 
 
+@functools.lru_cache(maxsize=64)
 def parity_diff_matrices(m: int):
     """Differentiation matrices on the ``m`` positive half nodes for even and for odd functions.
 
@@ -145,12 +157,13 @@ def parity_diff_matrices(m: int):
     Returns
     -------
     D_even, D_odd : ndarray
-        ``(m, m)``: the derivative at the nodes of an even (odd) function from its node values.
+        ``(m, m)``: the derivative at the nodes of an even (odd) function from its node values
+        (read-only: cached).
     """
     _, full, w = half_nodes(m)
     D = diff_matrix(full, w)
     mirror = D[:m, m:][:, ::-1]
-    return D[:m, :m] + mirror, D[:m, :m] - mirror
+    return _frozen(D[:m, :m] + mirror, D[:m, :m] - mirror)
 
 
 def barycentric(values, x, w, x_out):
@@ -184,6 +197,10 @@ def barycentric(values, x, w, x_out):
 def interpolate_parity(values, m: int, eta, parity: int = 1):
     """Interpolant of an even (``parity=1``) or odd (``-1``) function known on the half nodes.
 
+    ``values @ P`` with the ``(m, len(eta))`` matrix of :func:`parity_interpolation_matrix`:
+    the barycentric interpolant (:func:`barycentric`) of the function mirrored about
+    ``eta = 0``, folded onto the half nodes.
+
     Parameters
     ----------
     values : ndarray
@@ -200,8 +217,44 @@ def interpolate_parity(values, m: int, eta, parity: int = 1):
     ndarray
         The interpolant at ``eta``.
     """
+    return np.asarray(values, dtype=float) @ parity_interpolation_matrix(m, eta, parity)
+
+
+def parity_interpolation_matrix(m: int, eta, parity: int = 1):
+    r"""The matrix ``P`` with ``values @ P`` the interpolant at ``eta`` of an even (``parity=1``)
+    or odd (``-1``) function known at the ``m`` positive half nodes.
+
+    .. math:: P_{kj} = \ell_k(\eta_j) + p\,\ell_{2m-1-k}(\eta_j)
+
+    with :math:`\ell_k` the Lagrange basis of the ``2m`` first-kind points (barycentric form,
+    :func:`barycentric`; a column of the identity where ``eta_j`` is a node) and the mirrored
+    node :math:`x_{2m-1-k} = -x_k`. Cached on ``(m, eta, parity)``.
+
+    Parameters
+    ----------
+    m : int
+        Number of half nodes (:func:`half_nodes`). [-]
+    eta : array_like
+        Points in [-1, 1]. [-]
+    parity : {1, -1}
+        Symmetry of the function about ``eta = 0``.
+
+    Returns
+    -------
+    ndarray
+        ``(m, len(eta))``, read-only (cached up to 4096 points).
+    """
+    eta = np.atleast_1d(np.asarray(eta, dtype=float)).ravel()
+    if eta.size > 4096:   # not cached: a one-off set of points
+        return _parity_matrix.__wrapped__(int(m), eta.tobytes(), int(parity))
+    return _parity_matrix(int(m), eta.tobytes(), int(parity))
+
+
+@functools.lru_cache(maxsize=128)
+def _parity_matrix(m: int, eta_bytes: bytes, parity: int):
     _, full, w = half_nodes(m)
-    return barycentric(np.concatenate([values, parity * values[..., ::-1]], axis=-1), full, w, eta)
+    full_matrix = barycentric(np.eye(2 * m), full, w, np.frombuffer(eta_bytes))
+    return _frozen(full_matrix[:m] + parity * full_matrix[m:][::-1])
 
 
 def interpolate_even(values, m: int, eta):

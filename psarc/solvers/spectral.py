@@ -27,7 +27,12 @@ from scipy.linalg import expm
 from ..geometry import SILO, CentredFamily, _theta_over_sin
 from ..params import resolutions
 from ..scene import Scene
-from .chebyshev import half_nodes, interpolate_even, parity_diff_matrices
+from .chebyshev import (
+    half_nodes,
+    interpolate_even,
+    parity_diff_matrices,
+    parity_interpolation_matrix,
+)
 
 DEFAULT_MODES = 24
 
@@ -118,7 +123,9 @@ def _powers_applied(E, u0, n: int):
     starts[0] = u0
     for j in range(1, n_blocks):
         starts[j] = big @ starts[j - 1]
-    return np.einsum("kab,jb->jka", powers, starts).reshape(n_blocks * K, m)[:n]
+    # state j K + k is E^k (E^K)^j u0: one matrix product of the starts and the stacked powers
+    out = starts @ powers.transpose(2, 0, 1).reshape(m, K * m)     # (n_blocks, K m), C order
+    return out.reshape(n_blocks * K, m)[:n]
 
 
 def _homogeneous_march(M, tau, u0):
@@ -136,7 +143,11 @@ def _homogeneous_march(M, tau, u0):
     eps = (tau - tau[0]) - h * np.arange(n)
     if np.max(np.abs(eps)) <= 1e-8 * abs(h):
         u = _powers_applied(expm(M * h), u0, n)
-        return u + eps[:, None] * (u @ M.T)
+        if np.any(eps):
+            correction = u @ M.T
+            correction *= eps[:, None]
+            u += correction
+        return u
     out = np.empty((n, u0.size))
     out[0] = u0
     cache = {}
@@ -202,9 +213,12 @@ def solve_nodes(scene: Scene, m: int, sigma_top=None):
     shifted = g_tau * np.eye(m) - M
     if np.isfinite(cond := np.linalg.cond(shifted)) and cond <= _SPLIT_COND_MAX:
         v = np.linalg.solve(shifted, q)
-        particular = np.exp(g_tau * tau)[:, None] * v[None, :]
-        sigma = particular + _homogeneous_march(M, tau, sigma_top - particular[0])
-        if np.max(np.abs(particular)) <= _SPLIT_CANCEL_MAX * max(np.max(np.abs(sigma)), 1e-300):
+        growth = np.exp(g_tau * tau)
+        sigma = _homogeneous_march(M, tau, sigma_top - growth[0] * v)
+        sigma += growth[:, None] * v[None, :]          # the particular solution
+        # the largest |particular| is the product of the largest factors (rounding is monotone)
+        p_max = np.max(growth) * np.max(np.abs(v))
+        if p_max <= _SPLIT_CANCEL_MAX * max(np.max(sigma), -np.min(sigma), 1e-300):
             return sigma
     scale = max(np.max(np.abs(q)) / max(np.max(np.abs(M)), 1e-300), 1e-300)
     aug = np.zeros((m + 1, m + 1))
@@ -236,13 +250,94 @@ def solve_accurate(scene: Scene, n_modes: int | None = None, eta_out=None):
     """
     m1, m2 = resolutions(n_modes, DEFAULT_MODES)
     eta_out = scene.eta_centres if eta_out is None else np.asarray(eta_out, dtype=float)
-    res = {}
-    for m in (m1, m2):
-        nodes = solve_nodes(scene, m)
-        res[m] = interpolate_even(nodes, m, np.concatenate([eta_out, [1.0, 0.0]]))
-    fine, coarse = res[m2], res[m1]
-    scale = max(np.max(np.abs(fine[:, -2])), 1e-300)
-    err = float(np.max(np.abs(fine[:, -2] - coarse[:, -2])) / scale)
-    return {"sigma": fine[:, :-2], "wall": fine[:, -2], "axis": fine[:, -1],
+    coarse_wall = interpolate_even(solve_nodes(scene, m1), m1, [1.0])[:, 0]   # for the estimate
+    nodes = solve_nodes(scene, m2)
+    ends = interpolate_even(nodes, m2, [1.0, 0.0])
+    wall, axis = ends[:, 0], ends[:, 1]
+    scale = max(np.max(np.abs(wall)), 1e-300)
+    err = float(np.max(np.abs(wall - coarse_wall)) / scale)
+    return {"sigma": interpolate_even(nodes, m2, eta_out), "wall": wall, "axis": axis,
             "n_modes": m2, "error_estimate": err, "nodes": nodes}
 
+
+def horizontal_balance_operators(family: CentredFamily, k_ratio: float, gamma: float, r, m: int,
+                                 eta):
+    r"""The horizontal balance of the spectral solution as matrices acting on its node values.
+
+    With :math:`z = L(r)\,\hat z(\eta)`, :math:`z_\eta = L \hat z_\eta`,
+    :math:`x_\eta = L \hat x_\eta` (:math:`L` the scale of the arc,
+    :meth:`psarc.geometry.CentredFamily.scale`) and :math:`z_r, x_r` independent of :math:`r`,
+    the chain rule of :func:`psarc.azimuthal.horizontal_divergence` is
+
+    .. math::
+        L\,\mathrm{div} = (L\sigma_r)\,P + \sigma Q + \sigma_\eta R,\qquad
+        P = \frac{a \hat x_\eta - c \hat z_\eta}{\hat{\mathcal J}},\quad
+        Q = \frac{c_\eta z_r - a_\eta x_r}{\hat{\mathcal J}},\quad
+        R = \frac{c z_r - a x_r}{\hat{\mathcal J}},\quad
+        \hat{\mathcal J} = z_r \hat x_\eta - \hat z_\eta x_r
+
+    and :math:`\sigma'_\phi = a\sigma + z\,\mathrm{div} = \sigma (a + \hat z Q)
+    + \sigma_\eta \hat z R + (L\sigma_r)\hat z P` (docs/theory-3d.md eqs. 1.3-1.5). Each of
+    :math:`\sigma, \sigma_\eta, L\sigma_r` is the node values times a fixed matrix
+    (:func:`psarc.azimuthal.spectral_derivatives`: the even and odd interpolants and the right
+    side of the semi-discrete system, :math:`L\sigma_r = \lambda(\sigma M^T + g(r)\,q)` with
+    :math:`\lambda = b, g = 1` in a silo and :math:`\lambda = \sin\alpha, g = r` in a hopper),
+    so both are one product ``nodes @ H`` plus a rank-one forcing term.
+
+    Parameters
+    ----------
+    family : psarc.geometry.CentredFamily
+        The family of the scene.
+    k_ratio, gamma : float
+        ``sigma_theta' / sigma_R'`` [-] and the unit weight ``rho g`` [N/m3].
+    r : array_like
+        Arc labels of the rows of the node values. [m]
+    m : int
+        Number of nodes (:func:`psarc.solvers.chebyshev.half_nodes`). [-]
+    eta : array_like
+        Positions across the arcs. [-]
+
+    Returns
+    -------
+    dict
+        ``hoop`` and ``div`` (``(m, len(eta))`` matrices), ``hoop_forcing`` and
+        ``div_forcing`` (pairs ``(g, f)`` of the rank-one terms) and ``L`` (the scale of every
+        arc [m]): ``nodes @ hoop + outer(g, f)`` is the effective hoop stress [Pa],
+        ``(nodes @ div + outer(g, f)) / L[:, None]`` the divergence of the horizontal balance
+        [Pa/m].
+
+    References
+    ----------
+    .. [1] docs/theory-3d.md, section 1 (the hoop stress from the horizontal balance).
+    """
+    r = np.atleast_1d(np.asarray(r, dtype=float))
+    eta = np.atleast_1d(np.asarray(eta, dtype=float))
+    k, tw = k_ratio, family.theta_w
+    M, q, _ = semi_discrete_system(family, k_ratio, gamma, m)
+    D_even, _ = parity_diff_matrices(m)
+    I_even = parity_interpolation_matrix(m, eta, 1)
+    I_odd = parity_interpolation_matrix(m, eta, -1)
+    th = family.theta(eta)
+    st, ct = np.sin(th), np.cos(th)
+    a = k * ct * ct + st * st
+    c = family.s * (1.0 - k) * st * ct
+    a_eta = tw * (1.0 - k) * np.sin(2.0 * th)
+    c_eta = family.s * tw * (1.0 - k) * np.cos(2.0 * th)
+    L1 = float(family.scale(1.0))          # the scale of the arc r = 1 (silo: any arc)
+    z1, _ = family.points(1.0, eta)
+    zh = z1 / L1
+    zh_eta, xh_eta = (v / L1 for v in family.eta_derivatives(1.0, eta))
+    z_r, x_r = family.r_derivatives(eta)
+    jac = z_r * xh_eta - zh_eta * x_r
+    P = (a * xh_eta - c * zh_eta) / jac
+    Q = (c_eta * z_r - a_eta * x_r) / jac
+    R = (c * z_r - a * x_r) / jac
+    lam, g = (L1, np.ones_like(r)) if family.kind == SILO else (math.sin(family.alpha), r)
+    Lr = family.scale(r)
+    s_r = lam * (M.T @ I_even)            # nodes @ s_r + lam g q_e: L sigma_r at eta
+    q_e = lam * (q @ I_even)
+    s_eta = D_even.T @ I_odd
+    div = s_r * P + I_even * Q + s_eta * R
+    hoop = I_even * (a + zh * Q) + s_eta * (zh * R) + s_r * (zh * P)
+    return {"hoop": hoop, "hoop_forcing": (g, q_e * zh * P), "div": div,
+            "div_forcing": (g, q_e * P), "L": Lr}
