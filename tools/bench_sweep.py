@@ -4,25 +4,27 @@ Writes its own section of ``docs/numerics.md``, between the markers ``<!-- bench
 and ``<!-- bench_sweep:end -->`` at the end of the file (``tools/bench_accuracy.py`` regenerates
 the rest and keeps this section)::
 
-    python tools/bench_sweep.py             # about 3 minutes on 2 cores
+    python tools/bench_sweep.py             # about 4 minutes on 2 cores
     python tools/bench_sweep.py --quick     # smaller counts, for checking (under a minute)
-    python tools/bench_sweep.py --rss-designs 1000000   # the 10^6-design memory run (~6 min more)
+    python tools/bench_sweep.py --rss-designs 1000000   # the 10^6-design memory run (~8 min more)
 
 For every case and both methods, on designs that differ in ``phi_deg`` (30 to 40 degrees, the
 case's other inputs at their defaults), all in the same run:
 
 * ``psarc.solve`` in a loop, reading ``Result.wall`` only (the lazy tables are not made), and
-  reading ``Result.field`` too (the whole Result: what every design cost before issue 16);
+  reading ``Result.field`` too (the whole Result: what every design cost before the tables were
+  lazy);
 * ``psarc.sweep`` with ``jobs=1`` and ``jobs=2`` (the pool's start-up included);
 * the floor of the centred cases: the two bare matrix exponentials per design
   (``scipy.linalg.expm`` of the spectral matrices at 24 and 36 modes times the step), which
   any evaluation of the spectral solution needs.
 
-Then the targets of issue 16: 10^4 cone3d designs with the accurate solver and ``jobs=2``,
-beside "today's" sweep (the loop of ``psarc sweep`` before issue 16: every design validated, then
-solved with its whole Result and summarised), measured on a subset in the same run; the full
-Result time of ``psarc.solve`` (median of repeats); and the peak resident memory of streamed
-silo2d sweeps of 100 and of many designs, each in its own subprocess.
+Then the targets: 10^4 cone3d designs with the accurate solver and ``jobs=2``, beside the old
+command (``psarc sweep`` of :data:`BASELINE_COMMIT`, before ``psarc.sweep``: every design
+validated, then solved with its whole Result and summarised), measured on a subset in the same
+run; the time of ``psarc.solve`` with the whole Result read (wall, field with the hoop stress and
+the utilisation, meta; median of repeats), with where it goes; and the peak resident memory of
+streamed silo2d sweeps of 100 and of many designs, each in its own subprocess.
 
 The BLAS is limited to one thread per process. Times are wall-clock on a machine that may be
 shared: the section records the load average at the start and at the end.
@@ -123,9 +125,9 @@ def sweep_rates(case, method, budget: float) -> dict:
 
 
 def old_summary_row(result) -> dict:
-    """One row of the table of ``psarc sweep`` before issue 16 (``psarc.cli.summary_row`` of that
-    version, reproduced here for the measurement of the old command): the wall-stress extremes,
-    the last arc and the solver's numbers, from the whole Result."""
+    """One row of the table of the old ``psarc sweep`` (``psarc.cli.summary_row`` of
+    :data:`BASELINE_COMMIT`, reproduced here for the measurement of the old command): the
+    wall-stress extremes, the last arc and the solver's numbers, from the whole Result."""
     w = result.wall
     k = int(np.argmax(w["sigma_w_Pa"].to_numpy()))
     row = {"sigma_w_max_Pa": float(w["sigma_w_Pa"].iloc[k]),
@@ -145,7 +147,7 @@ def old_summary_row(result) -> dict:
 
 
 def today_sweep_rate(case, method, n: int) -> float:
-    """The loop of ``psarc sweep`` before issue 16 (psarc/cli.py cmd_sweep of that version),
+    """The loop of the old ``psarc sweep`` (psarc/cli.py cmd_sweep of :data:`BASELINE_COMMIT`),
     reproduced in this process: validate every point, then solve each with its whole Result
     (field and hoop stress) and summarise it (:func:`old_summary_row`)."""
     base = BASE.get(case, {})
@@ -161,12 +163,12 @@ def today_sweep_rate(case, method, n: int) -> float:
     return n / (time.perf_counter() - t0)
 
 
-#: The last commit before issue 16: "today's" ``psarc sweep`` is run from its tree.
+#: The last commit before ``psarc.sweep``: the old ``psarc sweep`` command is run from its tree.
 BASELINE_COMMIT = "0ce95f46092701e158a32dcf2bfae67aa404c16f"
 
 
 def today_cli_rate(n: int) -> tuple[float, str]:
-    """Designs per second of the ``psarc sweep`` command of the last commit before issue 16,
+    """Designs per second of the old ``psarc sweep`` command (:data:`BASELINE_COMMIT`),
     on cone3d with the accurate solver (``phi_deg`` x ``alpha_deg``), from the difference of a
     run of 10 and one of ``n + 10`` designs (the start-up cancels). Falls back to
     :func:`today_sweep_rate` where the commit is not at hand."""
@@ -190,15 +192,86 @@ def today_cli_rate(n: int) -> tuple[float, str]:
 
 
 def full_result_ms(case, repeats: int) -> float:
-    """Median time of psarc.solve(method="accurate") with the whole Result read. [ms]"""
+    """Median time of psarc.solve(method="accurate") with the whole Result read: the wall, the
+    field (the hoop stress, the utilisation), the tables, the slices and the meta. [ms]"""
     base = BASE.get(case, {})
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
         res = psarc.solve(case, method="accurate", **base)
-        _ = res.wall, res.field, res.tables, res.slices
+        _ = res.wall, res.field, res.tables, res.slices, dict(res.meta)
         times.append(time.perf_counter() - t0)
     return 1e3 * statistics.median(times)
+
+
+def full_result_parts(case, repeats: int) -> dict:
+    """Where the time of :func:`full_result_ms` goes (separate repeats, timed inside): median
+    times of building the scene (``psarc.solve.build_scene``: parameters, arcs, grid) and of
+    tracing the characteristics (``Nodes.trace``, psarc/solvers/tracing.py) [ms], and the
+    minor page faults per solve (fresh memory the allocator maps for the tables)."""
+    import resource
+
+    from psarc.solvers import characteristics
+
+    solve_module = sys.modules["psarc.solve"]
+    spent = {"scene": 0.0, "trace": 0.0}
+
+    def timed(key, fn):
+        def wrapper(*a, **k):
+            t0 = time.perf_counter()
+            try:
+                return fn(*a, **k)
+            finally:
+                spent[key] += time.perf_counter() - t0
+        return wrapper
+
+    saved = solve_module.build_scene, characteristics.Nodes.trace
+    solve_module.build_scene = timed("scene", saved[0])
+    characteristics.Nodes.trace = timed("trace", saved[1])
+    base = BASE.get(case, {})
+    parts = {"scene": [], "trace": [], "total": []}
+    faults = 0
+    try:
+        for _ in range(repeats):
+            spent.update(scene=0.0, trace=0.0)
+            f0, t0 = resource.getrusage(resource.RUSAGE_SELF).ru_minflt, time.perf_counter()
+            res = psarc.solve(case, method="accurate", **base)
+            _ = res.wall, res.field, res.tables, res.slices, dict(res.meta)
+            parts["total"].append(time.perf_counter() - t0)
+            faults += resource.getrusage(resource.RUSAGE_SELF).ru_minflt - f0
+            parts["scene"].append(spent["scene"])
+            parts["trace"].append(spent["trace"])
+    finally:
+        solve_module.build_scene, characteristics.Nodes.trace = saved
+    out = {k: 1e3 * statistics.median(v) for k, v in parts.items()}
+    out["faults"] = faults / repeats
+    return out
+
+
+KEPT_PAGES_SCRIPT = r"""
+import json, statistics, sys, time
+import psarc
+case, repeats, base = sys.argv[1], int(sys.argv[2]), json.loads(sys.argv[3])
+times = []
+for _ in range(repeats + 1):
+    t0 = time.perf_counter()
+    res = psarc.solve(case, method="accurate", **base)
+    _ = res.wall, res.field, res.tables, res.slices, dict(res.meta)
+    times.append(time.perf_counter() - t0)
+print(json.dumps(1e3 * statistics.median(times[1:])))
+"""
+#: glibc told to keep freed memory (no trimming, no per-array mmap): the same computation
+#: without the page faults of fresh memory, for comparison only (not the target's setting).
+KEPT_PAGES_ENV = {"MALLOC_MMAP_THRESHOLD_": str(32 * 2**20), "MALLOC_TRIM_THRESHOLD_": str(2**30)}
+
+
+def kept_pages_ms(case, repeats: int) -> float:
+    """:func:`full_result_ms` in a subprocess with :data:`KEPT_PAGES_ENV`. [ms]"""
+    env = dict(os.environ, PYTHONPATH=str(ROOT), **KEPT_PAGES_ENV)
+    out = subprocess.run([sys.executable, "-c", KEPT_PAGES_SCRIPT, case, str(repeats),
+                          json.dumps(BASE.get(case, {}))], env=env, capture_output=True,
+                         text=True, check=True)
+    return float(out.stdout.strip().splitlines()[-1])
 
 
 RSS_SCRIPT = r"""
@@ -247,7 +320,8 @@ def section(res: dict, args) -> str:
         "is shared, so the rates are lower bounds of what it does alone). Designs differ in "
         "`phi_deg` (30 to 40 degrees), the other inputs at the case defaults. Columns: "
         "`psarc.solve` in a loop reading `Result.wall` only (the lazy field is not made) and "
-        "reading `Result.field` too (the whole Result, as every design cost before issue 16); "
+        "reading `Result.field` too (the whole Result, what every design cost before the tables "
+        "were lazy); "
         "`psarc.sweep` with `jobs=1` and `jobs=2` on the same designs (pool start-up included); "
         "the floor of the centred cases, the two bare matrix exponentials per design (24 and "
         "36 modes) that any evaluation of the spectral solution needs.\n")
@@ -261,7 +335,7 @@ def section(res: dict, args) -> str:
             f"{fmt_rate(r['sweep2'])} | {fmt_rate(r.get('floor'))} | {ratio:.1f}x |")
     t = res["targets"]
     add("")
-    add("### Targets of issue 16\n")
+    add("### Targets\n")
 
     def ok(c):
         return "met" if c else "**not met**"
@@ -269,16 +343,23 @@ def section(res: dict, args) -> str:
     add(f"- **{t['n_cone']} cone3d designs, accurate solver, `jobs=2`**: {t['cone_seconds']:.1f} s "
         f"({t['cone_rate']:,.0f} designs/s; {t['cone_refused']} refused; largest error estimate "
         f"{t['cone_err']:.1e}); extrapolated to 10^4 designs: {1e4 / t['cone_rate']:.1f} s "
-        f"(target 20 s: {ok(1e4 / t['cone_rate'] <= 20)}). Today's sweep ({t['today_how']}, "
-        f"the last before issue 16, on {t['n_today']} designs of the same kind in this run): "
+        f"(target 20 s: {ok(1e4 / t['cone_rate'] <= 20)}). The old command ({t['today_how']}, "
+        f"before `psarc.sweep`, on {t['n_today']} designs of the same kind in this run): "
         f"{t['today_rate']:,.1f} designs/s, so 10^4 designs take {1e4 / t['today_rate']:.0f} s; "
         f"ratio {t['cone_rate'] / t['today_rate']:.1f}x (target 10x: "
         f"{ok(t['cone_rate'] / t['today_rate'] >= 10)}).")
     for case, target in (("cone3d", 10.0), ("insert3d", 50.0), ("rathole3d", 50.0)):
-        ms = t["full_ms"][case]
-        add(f"- **`psarc.solve(\"{case}\", method=\"accurate\")` with the whole Result** (field "
-            f"and hoop stress read; median of {args.repeats}): {ms:.1f} ms (target {target:g} ms: "
-            f"{ok(ms <= target)}).")
+        ms, parts, kept = t["full_ms"][case], t["parts"][case], t["kept_ms"][case]
+        traced = (f", tracing the characteristics (psarc/solvers/tracing.py) "
+                  f"{parts['trace']:.0f} ms" if parts["trace"] > 0 else "")
+        add(f"- **`psarc.solve(\"{case}\", method=\"accurate\")` with the whole Result** (wall, "
+            f"field with the hoop stress and the utilisation, tables, meta; median of "
+            f"{args.repeats}): {ms:.1f} ms (target {target:g} ms: {ok(ms <= target)}). Of it "
+            f"(separate repeats, {parts['total']:.1f} ms): building the scene (parameters, arcs, "
+            f"grid) {parts['scene']:.1f} ms{traced}; {parts['faults']:,.0f} minor page faults per "
+            f"solve (fresh memory for the tables). With glibc told to keep freed memory "
+            f"(`MALLOC_MMAP_THRESHOLD_`, `MALLOC_TRIM_THRESHOLD_`; for comparison only): "
+            f"{kept:.1f} ms.")
     small, big = t["rss_small"], t["rss_big"]
     ratio = big["rss_mib"] / small["rss_mib"]
     ratio_w = big["worker_rss_mib"] / small["worker_rss_mib"]
@@ -295,10 +376,16 @@ def section(res: dict, args) -> str:
     add("Where the time goes, and what is left: the sweep of a centred case builds no table and "
         "marches the spectral solution projected on the wall and the axis "
         "(`psarc.solvers.projected.spectral_wall_axis`); what remains per design is the scene "
-        "(the arcs, `psarc.scene.arc_grid`), the two spectral systems, their condition numbers and "
-        "exponentials, at a few hundred microseconds of NumPy calls each. The annular cases "
-        "(insert3d, rathole3d) and the vessels go through `psarc.solve` with the lazy field "
-        "(`psarc.result.Lazy`): their cost is the march or the method of characteristics itself.")
+        "(the arcs, `psarc.scene.arc_grid`), the two spectral systems, their condition numbers "
+        "and exponentials, each a few NumPy calls on 24 x 24 and 36 x 36 matrices. The whole "
+        "Result of a centred case adds the field interpolated at the cell centres and its hoop "
+        "stress, each one matrix product of the node values "
+        "(`psarc.solvers.spectral.horizontal_balance_operators`), the utilisation, and the "
+        "tables' columns, whose fresh pages the allocator maps on every solve (the page faults "
+        "above). The annular cases (insert3d, rathole3d) trace their characteristics with an "
+        "adaptive integrator whose every step evaluates the rates of all nodes at once: the "
+        "number of steps, not of nodes, sets that time; it and the scene's grid (the arcs of "
+        "every label, solved by Newton-Raphson) are most of what is left.")
     add("")
     add(END)
     return "\n".join(L) + "\n"
@@ -317,6 +404,8 @@ def write_section(path: Path, text: str) -> None:
 
 
 RSS_DEFAULT = 100_000
+#: The cases of the full-Result targets.
+FULL_CASES = ("cone3d", "insert3d", "rathole3d")
 
 
 def main(argv=None) -> int:
@@ -324,7 +413,7 @@ def main(argv=None) -> int:
     ap.add_argument("--quick", action="store_true", help="smaller counts (under a minute)")
     ap.add_argument("--rss-designs", type=int, default=RSS_DEFAULT,
                     help=f"designs of the large memory run (default {RSS_DEFAULT}; 1000000 for the "
-                         "target of issue 16, about 5 minutes more)")
+                         "memory target, about 8 minutes more)")
     ap.add_argument("--cases", nargs="*", default=None, help="subset of psarc.CASES")
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "numerics.md")
     args = ap.parse_args(argv)
@@ -357,8 +446,9 @@ def main(argv=None) -> int:
                "cone_refused": int((table["refusal"] != "").sum()),
                "cone_err": float(table["error_estimate"].max()), "n_today": n_today,
                "today_rate": today, "today_how": today_how,
-               "full_ms": {c: full_result_ms(c, args.repeats)
-                           for c in ("cone3d", "insert3d", "rathole3d")}}
+               "full_ms": {c: full_result_ms(c, args.repeats) for c in FULL_CASES},
+               "parts": {c: full_result_parts(c, args.repeats) for c in FULL_CASES},
+               "kept_ms": {c: kept_pages_ms(c, args.repeats) for c in FULL_CASES}}
     print("memory ...", file=sys.stderr, flush=True)
     targets["rss_small"] = rss_run(100, 2)
     targets["rss_big"] = rss_run(2000 if args.quick else args.rss_designs, 2)
