@@ -315,30 +315,6 @@ def cmd_compare_data(args) -> int:
     return 0
 
 
-class Progress:
-    """A one-line text progress bar on ``stream``, drawn only when it is a terminal."""
-
-    def __init__(self, total: int, stream=None, width: int = 30, enabled: bool | None = None):
-        self.total = max(int(total), 1)
-        self.stream = sys.stderr if stream is None else stream
-        self.width = width
-        isatty = getattr(self.stream, "isatty", lambda: False)
-        self.enabled = isatty() if enabled is None else enabled
-
-    def update(self, done: int, label: str = "") -> None:
-        if not self.enabled:
-            return
-        n = int(self.width * done / self.total)
-        self.stream.write(f"\r[{'#' * n}{'.' * (self.width - n)}] {done}/{self.total} {label}"[:100]
-                          + "\x1b[K")
-        self.stream.flush()
-
-    def close(self) -> None:
-        if self.enabled:
-            self.stream.write("\n")
-            self.stream.flush()
-
-
 #: Values of one swept parameter (the product of the ranges is capped by psarc.sweep).
 MAX_SWEEP_VALUES = 10**6
 

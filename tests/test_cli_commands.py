@@ -284,21 +284,6 @@ def test_sweep_with_an_invalid_value_exits_2_and_writes_nothing(tmp_path):
     assert rc == 2 and "phi_w_deg" in err
 
 
-def test_progress_bar_only_on_a_terminal():
-    class Tty(io.StringIO):
-        def isatty(self):
-            return True
-
-    tty, pipe = Tty(), io.StringIO()
-    for stream in (tty, pipe):
-        bar = cli.Progress(4, stream=stream)
-        for i in range(5):
-            bar.update(i, f"point {i}")
-        bar.close()
-    assert pipe.getvalue() == ""
-    assert "[" + "#" * 30 + "] 4/4" in tty.getvalue() and tty.getvalue().endswith("\n")
-
-
 # ---- material, diff-legacy ------------------------------------------------------------------
 def test_material_from_the_en1991_4_table():
     from psarc.classical.materials import material

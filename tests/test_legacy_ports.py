@@ -27,7 +27,7 @@ from psarc.legacy import (PROMPTS, AnswersExhausted, LegacyInputError, format_an
                           port, read_output, run)
 from psarc.solve import build_scene, march_scene
 
-RTOL = 1e-12  # the issue's requirement; ulp-level differences only, see the module docstring
+RTOL = 1e-12  # the ports' agreement requirement; ulp-level differences only, see the module docstring
 
 # Small grids keep the pure-Python ports fast (whole module < 10 s).
 SMALL = {

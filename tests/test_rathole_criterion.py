@@ -2,8 +2,8 @@
 
 The criterion is the closed form (R-4) of docs/rathole.md, derived from both balances at the free
 face. The tests check the closed form against the solved fields of both solvers (grid
-convergence, explicit march against the characteristics), and the properties the issue asks
-for: scaling invariance, a weightless solid, monotonicity, existence of D_crit, error paths.
+convergence, explicit march against the characteristics) and the properties a rat-hole
+criterion must have: scaling invariance, a weightless solid, monotonicity, existence of D_crit, error paths.
 """
 
 import math
@@ -24,7 +24,7 @@ from psarc.rathole import (
     stability_index,
 )
 
-# The issue's process-engineering example (phi 40, phi_w 20, alpha 20 deg, H 3 m), outlet 0.2 m.
+# The reference process-engineering example (phi 40, phi_w 20, alpha 20 deg, H 3 m), outlet 0.2 m.
 BASE = dict(
     phi_deg=40.0,
     phi_w_deg=20.0,

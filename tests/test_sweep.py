@@ -1,4 +1,4 @@
-"""Design studies (psarc.sweep) and lazy results (psarc.result.Lazy): issue 16.
+"""Design studies (psarc.sweep) and lazy results (psarc.result.Lazy).
 
 The sweep's rows are checked against psarc.solve's own tables (bit for bit where the same
 arithmetic is done, to round-off where the spectral march groups its products differently),

@@ -15,7 +15,7 @@ Tables:
 2. a given hopper (H 3 m, outlet radius 0.1 m, alpha 20 deg, phi 40, phi_w 20, rho 1000): the
    smallest standing top diameter against cohesion, beside Jenike's ``D_f``;
 3. the closed form (R-2) of the face hoop stress against the solved fields of both solvers over
-   the grid (J = 1 and the Mohr-Coulomb J), at the issue's example.
+   the grid (J = 1 and the Mohr-Coulomb J), at the reference rat-hole example.
 
 Exit codes: 0 written or up to date, 1 stale (``--check``), 2 usage error.
 """
@@ -205,7 +205,7 @@ def generate() -> str:
             "Largest difference between the face hoop stress of the solved field (equilibrium "
             "hoop stress of the two innermost cells, extrapolated to the face: `face_table`) and "
             "(R-2), over the face below its top quarter, relative to the largest value there; "
-            "the issue's example (phi 40, phi_w 20, alpha 20 deg, "
+            "the reference rat-hole example (phi 40, phi_w 20, alpha 20 deg, "
             "H 3 m, outlet radius 0.1 m, top diameter 1 m, c 2 kPa, rho 1000).",
             "",
         ]
