@@ -3,7 +3,8 @@
 The criterion is the closed form (R-4) of docs/rathole.md, derived from both balances at the free
 face. The tests check the closed form against the solved fields of both solvers (grid
 convergence, explicit march against the characteristics) and the properties a rat-hole
-criterion must have: scaling invariance, a weightless solid, monotonicity, existence of D_crit, error paths.
+criterion must have: scaling invariance, a weightless solid, monotonicity, existence of
+D_crit, error paths.
 """
 
 import math
