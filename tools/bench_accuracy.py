@@ -546,7 +546,7 @@ def extreme_study() -> list[dict]:
         a = run_guarded(case, "accurate", p)
         row = dict(case=case, label=label, state=p["state"], explicit=e, accurate=a)
         if e["outcome"] == "ok" and a["outcome"] == "ok":
-            row["diff"] = rel_err(e["wall"], a["wall"])
+            row["diff"] = rel_err(e["wall"], explicit_reference(case, p, a["wall"]))
         out.append(row)
     return out
 
