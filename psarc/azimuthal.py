@@ -35,6 +35,7 @@ from .solvers.spectral import (
     horizontal_balance_operators,
     semi_discrete_system,
     solve_nodes,
+    stress_rotation_coefficients,
 )
 
 CLOSURES = ("haar_von_karman", "rankine", "mean", "conical_yield")
@@ -138,13 +139,8 @@ def horizontal_divergence(family: CentredFamily, k_ratio: float, r, eta, sigma, 
     """
     r = np.atleast_1d(np.asarray(r, dtype=float))
     eta = np.asarray(eta, dtype=float)
-    k, tw = k_ratio, family.theta_w
-    th = family.theta(eta)
-    st, ct = np.sin(th), np.cos(th)
-    a = k * ct * ct + st * st
-    c = family.s * (1.0 - k) * st * ct
-    a_eta = tw * (1.0 - k) * np.sin(2.0 * th)
-    c_eta = family.s * tw * (1.0 - k) * np.cos(2.0 * th)
+    k = k_ratio
+    a, c, a_eta, c_eta = stress_rotation_coefficients(family, k, eta)
     z_eta, x_eta = family.eta_derivatives(r, eta)
     z_r, x_r = family.r_derivatives(eta)
     jac = z_r * x_eta - z_eta * x_r

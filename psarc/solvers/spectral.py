@@ -260,6 +260,40 @@ def solve_accurate(scene: Scene, n_modes: int | None = None, eta_out=None):
             "n_modes": m2, "error_estimate": err, "nodes": nodes}
 
 
+def stress_rotation_coefficients(family: CentredFamily, k_ratio: float, eta):
+    r"""The coefficients of ``sigma_zz`` and ``sigma_zx`` in the radial stress on an arc, and
+    their derivatives across the arcs.
+
+    With ``theta(eta)`` the direction of the major principal stress (docs/theory.md section 1)
+    and ``k`` the ratio of the minor to the major principal stress:
+
+    ``sigma_zz = a sigma_R``, ``a = k cos^2(theta) + sin^2(theta)``;
+    ``sigma_zx = c sigma_R``, ``c = s (1 - k) sin(theta) cos(theta)``,
+
+    with ``s`` the side of the family, and ``a_eta = theta_w (1 - k) sin(2 theta)``,
+    ``c_eta = s theta_w (1 - k) cos(2 theta)`` their ``eta``-derivatives.
+
+    Parameters
+    ----------
+    family : CentredFamily
+        The arc family (``theta``, ``theta_w``, ``s``).
+    k_ratio : float
+        ``k = sigma_minor / sigma_R``. [-]
+    eta : array_like
+        Positions across the arc, 0 at the axis and 1 at the wall. [-]
+
+    Returns
+    -------
+    tuple of ndarray
+        ``a``, ``c``, ``a_eta``, ``c_eta``. [-]
+    """
+    k, tw = k_ratio, family.theta_w
+    th = family.theta(eta)
+    st, ct = np.sin(th), np.cos(th)
+    return (k * ct * ct + st * st, family.s * (1.0 - k) * st * ct,
+            tw * (1.0 - k) * np.sin(2.0 * th), family.s * tw * (1.0 - k) * np.cos(2.0 * th))
+
+
 def horizontal_balance_operators(family: CentredFamily, k_ratio: float, gamma: float, r, m: int,
                                  eta):
     r"""The horizontal balance of the spectral solution as matrices acting on its node values.
@@ -312,17 +346,12 @@ def horizontal_balance_operators(family: CentredFamily, k_ratio: float, gamma: f
     """
     r = np.atleast_1d(np.asarray(r, dtype=float))
     eta = np.atleast_1d(np.asarray(eta, dtype=float))
-    k, tw = k_ratio, family.theta_w
+    k = k_ratio
     M, q, _ = semi_discrete_system(family, k_ratio, gamma, m)
     D_even, _ = parity_diff_matrices(m)
     I_even = parity_interpolation_matrix(m, eta, 1)
     I_odd = parity_interpolation_matrix(m, eta, -1)
-    th = family.theta(eta)
-    st, ct = np.sin(th), np.cos(th)
-    a = k * ct * ct + st * st
-    c = family.s * (1.0 - k) * st * ct
-    a_eta = tw * (1.0 - k) * np.sin(2.0 * th)
-    c_eta = family.s * tw * (1.0 - k) * np.cos(2.0 * th)
+    a, c, a_eta, c_eta = stress_rotation_coefficients(family, k, eta)
     L1 = float(family.scale(1.0))          # the scale of the arc r = 1 (silo: any arc)
     z1, _ = family.points(1.0, eta)
     zh = z1 / L1
