@@ -137,38 +137,45 @@ def faces_values(lay: Layout, scene: Scene):
     return faces, samples
 
 
-def faces_sheet(wb, lay: Layout, values=None) -> None:
-    """The Faces sheet (formulas, or ``values`` from :func:`faces_values`)."""
-    ws = wb.create_sheet("Faces")
-    _title(ws, "Cell faces of equal crossing time of the characteristics on the top arc "
-           "(docs/theory-insert.md I-11): w = R (theta_w - theta_a) cos theta / (-b_hat) at "
-           "M + 1 = face_samples + 1 samples (columns F-O, on screen), its cumulative "
-           "trapezoid C, and the faces eta_f where C = f C_M / N (linear interpolation between "
-           "the samples p and p + 1: MATCH, INDEX); the Derived face table reads eta.",
-           len(FACE_HEADS), 8)
-    heads = list(FACE_HEADS) + [None] + list(FACE_SAMPLE_HEADS)
+def _sample_sheet(wb, name: str, title: tuple, heads: list, blocks: list, last: int):
+    """A sheet of sample tables: ``title`` (text, width, lines) in row 1, bold ``heads`` in row 2
+    (``None``: a gap column), then each ``(rows, first_column)`` of ``blocks`` from
+    :data:`SAMPLE_ROW0`; widths and number formats down to row ``last``."""
+    ws = wb.create_sheet(name)
+    _title(ws, *title)
     for col, head in enumerate(heads, start=1):
         if head:
             ws.cell(2, col, head).font = _BOLD
+    for rows, col0 in blocks:
+        for i, vals in enumerate(rows):
+            for col, v in enumerate(vals, start=col0):
+                ws.cell(SAMPLE_ROW0 + i, col, _num(v))
+    ws.freeze_panes = ws.cell(SAMPLE_ROW0, 1)
+    fit_widths(ws, [h or "" for h in heads], 2)
+    number_formats(ws, [h or "" for h in heads], SAMPLE_ROW0, last)
+    return ws
+
+
+def faces_sheet(wb, lay: Layout, values=None) -> None:
+    """The Faces sheet (formulas, or ``values`` from :func:`faces_values`)."""
+    title = ("Cell faces of equal crossing time of the characteristics on the top arc "
+             "(docs/theory-insert.md I-11): w = R (theta_w - theta_a) cos theta / (-b_hat) at "
+             "M + 1 = face_samples + 1 samples (columns F-O, on screen), its cumulative "
+             "trapezoid C, and the faces eta_f where C = f C_M / N (linear interpolation between "
+             "the samples p and p + 1: MATCH, INDEX); the Derived face table reads eta.",
+             len(FACE_HEADS), 8)
+    heads = list(FACE_HEADS) + [None] + list(FACE_SAMPLE_HEADS)
     faces = (_face_formulas(lay, f) for f in range(lay.n_cells + 1)) if values is None \
         else values[0]
     samples = (_face_sample_formulas(lay, k) for k in range(FACE_SAMPLES + 1)) if values is None \
         else values[1]
-    for f, vals in enumerate(faces):
-        for col, v in enumerate(vals, start=1):
-            ws.cell(SAMPLE_ROW0 + f, col, _num(v))
-    for k, vals in enumerate(samples):
-        for col, v in enumerate(vals, start=FACE_SAMPLE_COL0):
-            ws.cell(SAMPLE_ROW0 + k, col, _num(v))
-    ws.freeze_panes = ws.cell(SAMPLE_ROW0, 1)
-    fit_widths(ws, [h or "" for h in heads], 2)
-    number_formats(ws, [h or "" for h in heads], SAMPLE_ROW0, SAMPLE_ROW0 + FACE_SAMPLES)
+    ws = _sample_sheet(wb, "Faces", title, heads, [(faces, 1), (samples, FACE_SAMPLE_COL0)],
+                       SAMPLE_ROW0 + FACE_SAMPLES)
     # printed: the faces (the samples stay on screen)
     print_setup(ws, landscape=False, title_rows="1:2",
                 area=f"A1:{_a(len(FACE_HEADS), SAMPLE_ROW0 + lay.n_cells)}")
 
 
-# ---- Courant sheet: the labels below the arrival arc -----------------------------------------
 def _helper_heads(n: int) -> list:
     heads = list(ARC_SCALAR_HEADS)
     for block in ("theta face {} [rad]", "z face {} [m]", "dz/dt face {} [-]",
@@ -280,32 +287,20 @@ def courant_values(lay: Layout, scene: Scene):
 def courant_sheet(wb, lay: Layout, values=None) -> None:
     """The Courant sheet (formulas, or ``values`` from :func:`courant_values`)."""
     n = lay.n_cells
-    ws = wb.create_sheet("Courant")
-    _title(ws, "Labels below the arrival arc N of the jump from the top corner "
-           "(docs/theory-insert.md I-11, psarc.grid.piece_grid): the largest Courant number "
-           "per unit step c on 120 sample arcs t_s from the arrival arc to the last arc "
-           "(geometric towards the outlet edge r_o; the arcs themselves in columns K on, on "
-           "screen), its integral I by the trapezoidal rule, and the n_below labels of equal "
-           "integral (linear interpolation: MATCH, INDEX), which Arcs!C reads.",
-           LABEL_COL0 + len(LABEL_HEADS) - 1, 3)
+    title = ("Labels below the arrival arc N of the jump from the top corner "
+             "(docs/theory-insert.md I-11, psarc.grid.piece_grid): the largest Courant number "
+             "per unit step c on 120 sample arcs t_s from the arrival arc to the last arc "
+             "(geometric towards the outlet edge r_o; the arcs themselves in columns K on, on "
+             "screen), its integral I by the trapezoidal rule, and the n_below labels of equal "
+             "integral (linear interpolation: MATCH, INDEX), which Arcs!C reads.",
+             LABEL_COL0 + len(LABEL_HEADS) - 1, 3)
     heads = (list(COURANT_HEADS) + [None] + list(LABEL_HEADS) + [None] + _helper_heads(n))
-    for col, head in enumerate(heads, start=1):
-        if head:
-            ws.cell(2, col, head).font = _BOLD
     samples = (_courant_sample_formulas(lay, s) for s in range(COURANT_SAMPLES)) \
         if values is None else values[0]
     labels = (_label_formulas(lay, k) for k in range(lay.n_below + 1)) if values is None \
         else values[1]
-    for s, vals in enumerate(samples):
-        for col, v in enumerate(vals, start=1):
-            ws.cell(SAMPLE_ROW0 + s, col, _num(v))
-    for k, vals in enumerate(labels):
-        for col, v in enumerate(vals, start=LABEL_COL0):
-            ws.cell(SAMPLE_ROW0 + k, col, _num(v))
-    ws.freeze_panes = ws.cell(SAMPLE_ROW0, 1)
     last = SAMPLE_ROW0 + max(COURANT_SAMPLES - 1, lay.n_below)
-    fit_widths(ws, [h or "" for h in heads], 2)
-    number_formats(ws, [h or "" for h in heads], SAMPLE_ROW0, last)
+    ws = _sample_sheet(wb, "Courant", title, heads, [(samples, 1), (labels, LABEL_COL0)], last)
     print_setup(ws, landscape=False, title_rows="1:2",
                 area=f"A1:{_a(LABEL_COL0 + len(LABEL_HEADS) - 1, last)}")
 
