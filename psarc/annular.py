@@ -38,12 +38,10 @@ from .annular_arcs import (
     LINE,
     MIN_TURN,
     PENCIL,
+    ArcCache,
     InnerPiece,
     closed_form_line_arc,
     label_through,
-    solve_arc,
-    solve_arcs,
-    unit_normal,
 )
 from .geometry import polygon_moment, segment_area_and_moment
 
@@ -109,25 +107,8 @@ class AnnularFamily:
         raise ValueError(f"arc label t={r:.6g} m is outside the family "
                          f"[{self.pieces[-1].t_lo:.6g}, {self.pieces[0].t_hi:.6g}] m")
 
-    def _fill_cache(self, labels):
-        """Solve the arcs of all uncached labels, piece by piece, with :func:`solve_arcs`."""
-        cache = self.__dict__.setdefault("_cache", {})
-        todo = set(np.asarray(labels, dtype=float).ravel().tolist()) - cache.keys()
-        if len(todo) < 2:
-            return
-        todo = sorted(todo)
-        groups = {}
-        for key in todo:
-            groups.setdefault(id(self.piece_of(key)), (self.piece_of(key), []))[1].append(key)
-        n_w = unit_normal(self.theta_w, self.s)
-        e_w = np.array([math.sin(self.alpha), math.cos(self.alpha)])
-        for piece, keys in groups.values():
-            u, du_dt = solve_arcs(np.array(keys), piece, self.alpha, self.theta_w, s=self.s)
-            wl = np.asarray(piece.wall_label(np.array(keys)), dtype=float) * np.ones(len(keys))
-            for key, (_l, R, th), (_dl, dR, dth), w in zip(keys, u, du_dt, wl, strict=True):
-                c = float(w) * e_w - R * n_w
-                dc = (e_w if piece.kind == LINE else 0.0 * e_w) - dR * n_w
-                cache[key] = (np.array([c[0], c[1], R, th]), np.array([dc[0], dc[1], dR, dth]))
+    def _cache(self) -> ArcCache:
+        return self.__dict__.setdefault("_arc_cache", ArcCache(self))
 
     def arc(self, r: float):
         """Centre, radius and inner angle of one arc, and their derivatives along the march.
@@ -147,17 +128,7 @@ class AnnularFamily:
         dp : numpy.ndarray
             Their derivatives along the march label. [-, -, -, rad/m]
         """
-        cache = self.__dict__.setdefault("_cache", {})
-        key = float(r)
-        if key not in cache:
-            piece = self.piece_of(key)
-            (l, R, th), (dl, dR, dth), _ = solve_arc(key, piece, self.alpha, self.theta_w, s=self.s)
-            n_w = unit_normal(self.theta_w, self.s)
-            e_w = np.array([math.sin(self.alpha), math.cos(self.alpha)])
-            c = float(piece.wall_label(key)) * e_w - R * n_w
-            dc = (e_w if piece.kind == LINE else 0.0 * e_w) - dR * n_w
-            cache[key] = (np.array([c[0], c[1], R, th]), np.array([dc[0], dc[1], dR, dth]))
-        return cache[key]
+        return self._cache().one(float(r))
 
     def arcs(self, r):
         """Arc parameters for an array of labels (:meth:`arc`, batched by piece).
@@ -180,12 +151,8 @@ class AnnularFamily:
         key = (r.shape, r.tobytes())                      # the same arcs many times
         if key in memo:
             return memo[key]
-        flat = r.ravel()
-        self._fill_cache(flat)
-        cache = self.__dict__["_cache"]
-        vals = [cache[x] if x in cache else self.arc(x) for x in flat.tolist()]
-        p = np.array([v[0] for v in vals]).reshape(r.shape + (4,))
-        dp = np.array([v[1] for v in vals]).reshape(r.shape + (4,))
+        p, dp = self._cache().many(r.ravel())
+        p, dp = p.reshape(r.shape + (4,)), dp.reshape(r.shape + (4,))
         p.flags.writeable = False
         dp.flags.writeable = False
         if len(memo) < 64:

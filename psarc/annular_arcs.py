@@ -432,6 +432,127 @@ def solve_arcs(ts, piece: InnerPiece, alpha, theta_w, s=1):
     return u, du_dt
 
 
+def arc_parameters(ts, piece: InnerPiece, alpha, theta_w, s=1):
+    r"""Centre, radius and inner angle of many arcs of one piece, and their t-derivatives.
+
+    .. math:: C = W(r) - R\, n(\theta_w),\qquad W(r) = r\,(\sin\alpha, \cos\alpha)
+
+    with ``(R, theta_a)`` from :func:`solve_arcs` (docs/theory-insert.md I-3).
+
+    Parameters
+    ----------
+    ts : numpy.ndarray
+        March labels of arcs on ``piece``. [m]
+    piece : InnerPiece
+        The inner-boundary piece the arcs end on (line or pencil).
+    alpha : float
+        Hopper half-angle from the vertical. [rad]
+    theta_w : float
+        Angle of the arc normal to the vertical at the wall. [rad]
+    s : {1, -1}, default 1
+        Orientation: +1 concave down (centre below), -1 concave up.
+
+    Returns
+    -------
+    p, dp : numpy.ndarray
+        ``(z_c, x_c, R, theta_a)`` [m, m, m, rad] and their derivatives along the march label
+        [-, -, -, rad/m], shape ``(n, 4)`` each.
+    """
+    u, du = solve_arcs(ts, piece, alpha, theta_w, s=s)
+    n_w = unit_normal(theta_w, s)
+    e_w = np.array([math.sin(alpha), math.cos(alpha)])
+    w = np.asarray(piece.wall_label(ts), dtype=float) * np.ones(ts.size)
+    c = w[:, None] * e_w - u[:, 1:2] * n_w
+    dc = (e_w if piece.kind == LINE else 0.0 * e_w) - du[:, 1:2] * n_w
+    return (np.column_stack([c, u[:, 1:]]), np.column_stack([dc, du[:, 1:]]))
+
+
+class ArcCache:
+    """The solved arcs of a family, cached on it: sorted labels with their ``p, dp`` rows
+    (:func:`arc_parameters`, two or more labels at a time) and a dict of the arcs solved one at
+    a time (:func:`solve_arc`); an arc once solved keeps its values."""
+
+    def __init__(self, family):
+        self.family = family
+        self.keys, self.p, self.dp = np.empty(0), np.empty((0, 4)), np.empty((0, 4))
+        self.single = {}
+
+    def _find(self, flat):
+        if self.keys.size == 0:
+            return np.zeros(flat.shape, dtype=int), np.zeros(flat.shape, dtype=bool)
+        i = np.minimum(np.searchsorted(self.keys, flat), self.keys.size - 1)
+        return i, self.keys[i] == flat
+
+    def one(self, key: float):
+        """``p, dp`` of the arc ``key`` (``(z_c, x_c, R, theta_a)`` [m, m, m, rad] and their
+        t-derivatives), solved by :func:`solve_arc` if not cached.
+
+        Parameters
+        ----------
+        key : float
+            March label. [m]
+
+        Returns
+        -------
+        p, dp : numpy.ndarray
+            Shape ``(4,)`` each.
+        """
+        i, hit = self._find(np.array([key]))
+        if hit[0]:
+            return self.p[i[0]].copy(), self.dp[i[0]].copy()
+        if key not in self.single:
+            fam = self.family
+            piece = fam.piece_of(key)
+            (_, R, th), (_, dR, dth), _ = solve_arc(key, piece, fam.alpha, fam.theta_w, s=fam.s)
+            n_w = unit_normal(fam.theta_w, fam.s)
+            e_w = np.array([math.sin(fam.alpha), math.cos(fam.alpha)])
+            c = float(piece.wall_label(key)) * e_w - R * n_w
+            dc = (e_w if piece.kind == LINE else 0.0 * e_w) - dR * n_w
+            self.single[key] = (np.array([c[0], c[1], R, th]), np.array([dc[0], dc[1], dR, dth]))
+        return self.single[key]
+
+    def many(self, flat):
+        """``p, dp`` of the arcs ``flat``: two or more uncached labels solved together, piece by
+        piece (the lower piece at a shared end), by :func:`arc_parameters`; one by :meth:`one`.
+
+        Parameters
+        ----------
+        flat : numpy.ndarray
+            March labels, 1-D. [m]
+
+        Returns
+        -------
+        p, dp : numpy.ndarray
+            Shape ``(n, 4)`` each (new arrays).
+        """
+        fam = self.family
+        todo = np.unique(flat[~self._find(flat)[1]])
+        if self.single:
+            todo = todo[np.array([x not in self.single for x in todo.tolist()], dtype=bool)]
+        if todo.size >= 2:
+            owner = np.full(todo.size, -1)
+            for j, piece in enumerate(fam.pieces):  # later pieces take precedence (piece_of)
+                tol = 1e-12 * max(1.0, abs(piece.t_hi))
+                owner[(todo >= piece.t_lo - tol) & (todo <= piece.t_hi + tol)] = j
+            if np.any(owner < 0):
+                fam.piece_of(float(todo[np.argmax(owner < 0)]))  # raises the ValueError
+            keys, rows, drows = [self.keys], [self.p], [self.dp]
+            for j in np.unique(owner).tolist():
+                ts = todo[owner == j]
+                p, dp = arc_parameters(ts, fam.pieces[j], fam.alpha, fam.theta_w, s=fam.s)
+                keys.append(ts), rows.append(p), drows.append(dp)
+            keys = np.concatenate(keys)
+            order = np.argsort(keys, kind="stable")
+            self.keys = keys[order]
+            self.p, self.dp = np.concatenate(rows)[order], np.concatenate(drows)[order]
+        i, hit = self._find(flat)
+        p = self.p[i] if self.keys.size else np.empty((flat.size, 4))
+        dp = self.dp[i] if self.keys.size else np.empty((flat.size, 4))
+        for k in np.nonzero(~hit)[0].tolist():
+            p[k], dp[k] = self.one(float(flat[k]))
+        return p, dp
+
+
 def inner_contact_angle(a_rad: float, beta_rad: float, state: str) -> float:
     r"""Angle of the arc normal to the vertical where an arc meets an inverted-cone insert. [rad]
 
