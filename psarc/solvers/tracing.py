@@ -64,38 +64,37 @@ class ArcTable:
                 self.tables.append((LINE, piece.t_lo, p0, dp))
             else:
                 W = float(piece.shift) * e_w
-                self.tables.append((piece.kind, W, np.asarray(piece.origin, float),
-                                    np.asarray(piece.direction, float), piece.t_hi))
+                q0, d = np.asarray(piece.origin, float), np.asarray(piece.direction, float)
+                n_w = self.n_w
+                self.tables.append((piece.kind, W, q0 - W, d, piece.t_hi,
+                                    -float(d[0] * n_w[0] + d[1] * n_w[1])))
 
     def __call__(self, j: int, t):
         """``p, dp`` of piece ``j`` at the labels ``t``: two 4-tuples of arrays (or of scalars
-        where they are constant along the piece: ``dp`` on a line)."""
+        where they are constant along the piece: ``theta_a`` and ``dp`` on a line)."""
         tab = self.tables[j]
         t = np.asarray(t, dtype=float)
         if tab[0] == LINE:
             _, t0, p0, dp = tab
             dt = t - t0
-            return tuple(p0[k] + dp[k] * dt for k in range(4)), tuple(float(x) for x in dp)
-        _, W, q0, d, t_hi = tab
-        s, n_w = self.family.s, self.n_w
+            p = (p0[0] + dp[0] * dt, p0[1] + dp[1] * dt, p0[2] + dp[2] * dt, float(p0[3]))
+            return p, tuple(float(x) for x in dp)
+        _, W, a0, d, t_hi, Dn_t = tab     # a0 = Q_0 - W; Dn_t = dD/dt . n_w = -d . n_w
+        s = self.family.s
+        (n0, n1), (d0, d1) = (float(x) for x in self.n_w), (float(x) for x in d)
         l = t_hi - t
-        Dz, Dx = q0[0] + l * d[0] - W[0], q0[1] + l * d[1] - W[1]
-        DD, Dn = Dz * Dz + Dx * Dx, Dz * n_w[0] + Dx * n_w[1]
+        Dz, Dx = float(a0[0]) + l * d0, float(a0[1]) + l * d1
+        DD, Dn = Dz * Dz + Dx * Dx, Dz * n0 + Dx * n1
         R = -DD / (2.0 * Dn)
-        # d/dt: D_t = -d
-        DD_t, Dn_t = -2.0 * (Dz * d[0] + Dx * d[1]), -(d[0] * n_w[0] + d[1] * n_w[1])
-        R_t = -(DD_t * Dn - DD * Dn_t) / (2.0 * Dn * Dn)
-        uz, ux = Dz / R + n_w[0], Dx / R + n_w[1]          # n(theta_a) = (sin, s cos)
-        uz_t = -d[0] / R - Dz * R_t / (R * R)
-        ux_t = -d[1] / R - Dx * R_t / (R * R)
+        # d/dt: D_t = -d, so DD_t = -2 D.d and R_t = -(DD_t Dn - DD Dn_t) / (2 Dn^2)
+        R_t = ((Dz * d0 + Dx * d1) - R * Dn_t) / Dn
+        inv = 1.0 / R
+        uz, ux = Dz * inv + n0, Dx * inv + n1          # n(theta_a) = (sin, s cos)
+        Rr = R_t * inv
+        uz_t, ux_t = -(d0 + Dz * Rr) * inv, -(d1 + Dx * Rr) * inv
         tha = np.arctan2(uz, s * ux)
         tha_t = s * (ux * uz_t - uz * ux_t)
-        return (W[0] - R * n_w[0], W[1] - R * n_w[1], R, tha), (
-            -R_t * n_w[0],
-            -R_t * n_w[1],
-            R_t,
-            tha_t,
-        )
+        return (W[0] - R * n0, W[1] - R * n1, R, tha), (-R_t * n0, -R_t * n1, R_t, tha_t)
 
 
 def rates(p, dp, eta, s: int, theta_w: float, k_ratio: float, gamma: float, line: bool = False):
@@ -133,61 +132,50 @@ def rates(p, dp, eta, s: int, theta_w: float, k_ratio: float, gamma: float, line
     vel, P, Q : numpy.ndarray
         ``b/a`` [1/m], ``P`` [1/m], ``Q`` [Pa/m].
     """
-    if line:
-        return _rates_line(p, dp, eta, s, theta_w, k_ratio, gamma)
-    zc, xc, R, tha = p
-    zc_t, xc_t, R_t, tha_t = dp
-    turn = theta_w - tha
-    eta = np.asarray(eta, dtype=float)
-    th = tha + eta * turn
-    st, ct = np.sin(th), np.cos(th)
-    th_t = tha_t * (1.0 - eta)
-    z = zc + R * st
-    z_e = R * ct * turn
-    Rst, Rct = R * st, R * ct
-    z_t = zc_t + R_t * st + Rct * th_t
-    x_t = xc_t + s * (R_t * ct - Rst * th_t)
-    z_te = R_t * ct * turn - Rst * turn * th_t - Rct * tha_t
-    x_te = s * (-R_t * st * turn - Rct * turn * th_t + Rst * tha_t)
-    h = ct * x_t + s * st * z_t
-    m = ct * z_t - s * st * x_t
-    h_e = turn * (s * ct * z_t - st * x_t) + ct * x_te + s * st * z_te
-    m_e = -turn * (st * z_t + s * ct * x_t) + ct * z_te - s * st * x_te
-    skst = s * k_ratio * st
-    b_hat = -(skst * h + m * ct)
-    b_hat_e = -(skst * h_e + s * k_ratio * ct * turn * h + m_e * ct - m * st * turn)
-    a_over_z = Rct * turn                       # a = z R Dtheta cos(theta)
-    a = z * a_over_z
-    a_t = a_over_z * z_t + z * turn * (R_t * ct - Rst * th_t) - z * Rct * tha_t
-    vel = b_hat / a_over_z                      # b / a, z cancelled
-    P = (a_t + z_e * b_hat + z * b_hat_e) / a
-    Q = gamma * h / ct                          # q / a = gamma h / cos(theta)
-    return vel, P, Q
-
-
-def _rates_line(p, dp, eta, s, theta_w, k_ratio, gamma):
-    """:func:`rates` with ``theta_a' = 0`` (so ``theta_t = 0``)."""
     zc, _, R, tha = p
-    zc_t, xc_t, R_t, _ = dp
+    zc_t, xc_t, R_t, tha_t = dp
     turn = theta_w - tha
     th = tha + np.asarray(eta, dtype=float) * turn
     st, ct = np.sin(th), np.cos(th)
+    # h = cos x_t + s sin z_t = s (w1 + R_t) and m = m0 + R theta_t (the theta_t terms of h and
+    # the R_t terms of m cancel), w1 = sin zc_t + s cos xc_t, m0 = cos zc_t - s sin xc_t;
+    # h_eta = s Dtheta m0 and m_eta = -Dtheta w1 - R theta_a'
+    w1 = st * zc_t + ct * (s * xc_t)
+    g = w1 + R_t                                 # h = s g
+    m0 = ct * zc_t - st * (s * xc_t)
+    k = k_ratio
+    Rct = R * ct
+    a_over_z = Rct * turn                        # a = z R Dtheta cos(theta)
     z = zc + R * st
-    z_t = zc_t + R_t * st
-    x_t = xc_t + s * R_t * ct
-    Rtt = R_t * turn
-    h = ct * x_t + s * st * z_t
-    m = ct * z_t - s * st * x_t
-    # z_te = R_t ct turn, x_te = -s R_t st turn
-    h_e = turn * (s * ct * z_t - st * x_t)
-    m_e = -turn * (st * z_t + s * ct * x_t) + Rtt * (ct * ct + st * st)
-    sk = s * k_ratio
-    b_hat = -(sk * st * h + m * ct)
-    b_hat_e = -(sk * (st * h_e + ct * turn * h) + m_e * ct - m * st * turn)
-    a_over_z = R * ct * turn
-    a = z * a_over_z
-    a_t = a_over_z * z_t + z * Rtt * ct
-    return b_hat / a_over_z, (a_t + R * ct * turn * b_hat + z * b_hat_e) / a, gamma * h / ct
+    if line:
+        m = m0
+        z_t = zc_t + R_t * st
+        b_hat_e = -turn * ((k - 1.0) * st * m0 + ct * (k * g - w1))
+        a_t_rel = z_t / z + R_t / R               # a_t / a
+    else:
+        th_t = tha_t * (1.0 - np.asarray(eta, dtype=float))
+        m = m0 + R * th_t
+        z_t = zc_t + R_t * st + Rct * th_t
+        b_hat_e = -(turn * (k * (st * m0 + ct * g) - ct * w1 - st * m) - Rct * tha_t)
+        a_t_rel = z_t / z + R_t / R - tha_t / turn - st * th_t / ct
+    b_hat = -(k * st * g + ct * m)
+    vel = b_hat / a_over_z                       # b / a, z cancelled
+    # P = a_t / a + (z_eta b_hat + z b_hat_eta) / a, z_eta = R cos(theta) Dtheta
+    P = a_t_rel + b_hat / z + b_hat_e / a_over_z
+    Q = (gamma * s) * g / ct                     # q / a = gamma h / cos(theta)
+    return vel, P, Q
+
+
+def _derivative(n, dt_dtau, vel, P, Q, J):
+    """``dt/dtau (vel, P, Q - P J)`` in one new array (scipy keeps each one)."""
+    out = np.empty(3 * n)
+    np.multiply(dt_dtau, vel, out=out[:n])
+    np.multiply(dt_dtau, P, out=out[n:2 * n])
+    q = out[2 * n:]
+    np.multiply(P, J, out=q)
+    np.subtract(Q, q, out=q)
+    q *= dt_dtau
+    return out
 
 
 class ConeTop:
@@ -333,10 +321,9 @@ class Tracer:
                 return ts + d, d * du
 
         def fun(tau, y):
-            eta, J = y[:n], y[2 * n:]
             t, dt_dtau = label(tau)
-            vel, P, Q = self._rates(j, t, eta)
-            return np.concatenate([dt_dtau * vel, dt_dtau * P, dt_dtau * (Q - P * J)])
+            vel, P, Q = self._rates(j, t, y[:n])
+            return _derivative(n, dt_dtau, vel, P, Q, y[2 * n:])
 
         y = self._integrate(fun, np.concatenate([eta0, lnG0, J0]), n)
         return y[:n], y[n:2 * n], y[2 * n:]
@@ -370,7 +357,9 @@ class Tracer:
             eta = eta0 * (1.0 - tau)
             vel, P, Q = self._rates(j, ts + d, eta)
             dt_dtau = -eta0 / vel
-            return np.concatenate([dt_dtau / d, dt_dtau * P, dt_dtau * (Q - P * J)])
+            out = _derivative(n, dt_dtau, d, P, Q, J)
+            np.divide(dt_dtau, d, out=out[:n])
+            return out
 
         y = self._integrate(fun, np.concatenate([np.log(t0 - ts), np.zeros(n), np.zeros(n)]), n)
         return ts + np.exp(y[:n]), y[n:2 * n], y[2 * n:]
