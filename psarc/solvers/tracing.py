@@ -487,7 +487,8 @@ class Corner:
                 f"the characteristic solver failed on the corner characteristic: {sol.message}"
             )
         self.eta_end = float(sol.t[-1])
-        self._sol = sol.sol
+        self._sol = DenseOutput(sol.sol)
+        self._memo = {}
         self._e = np.linspace(0.0, self.eta_end, 257)
         self._t = self.t_of_eta(self._e)
 
@@ -507,7 +508,7 @@ class Corner:
         eta = np.asarray(eta, dtype=float)
         if eta.size == 0:   # scipy's dense output refuses an empty array
             return np.empty(eta.shape)
-        t = self.ts + np.exp(self._sol(np.minimum(eta, self.eta_end))[0])
+        t = self.ts + np.exp(self._sol(np.minimum(eta, self.eta_end)))
         return np.where(eta <= self.eta_end, t, -np.inf)
 
     def eta_of_t(self, t):
@@ -524,6 +525,12 @@ class Corner:
             Positions along the arcs. [-]
         """
         t = np.asarray(t, dtype=float)
+        key = (t.shape, t.tobytes())     # the regions ask for the same labels several times
+        if key not in self._memo:
+            self._memo[key] = self._eta_of_t(t)
+        return self._memo[key].copy()
+
+    def _eta_of_t(self, t):
         e = np.interp(t, self._t[::-1], self._e[::-1])
         inside = t > self._t[-1]
         for _ in range(4):   # Newton: d t_c / d eta = a / b
@@ -531,3 +538,39 @@ class Corner:
             e = np.where(inside, np.clip(e - (self.t_of_eta(e) - t) * vel, 0.0, self.eta_end),
                          self.eta_end)
         return e
+
+
+class DenseOutput:
+    """scipy's DOP853 dense output of a one-equation solution (``OdeSolution``), evaluated on
+    all segments at once: the same segment choice and the same operations as scipy's
+    ``Dop853DenseOutput`` (so the same values), without a Python call per segment.
+
+    Parameters
+    ----------
+    sol : scipy.integrate.OdeSolution
+        ``solve_ivp(..., method="DOP853", dense_output=True).sol`` of one equation.
+    """
+
+    def __init__(self, sol):
+        ip = sol.interpolants
+        self.ts_sorted, self.side, self.ascending = sol.ts_sorted, sol.side, sol.ascending
+        self.n = len(ip)
+        self.t_old = np.array([q.t_old for q in ip], dtype=float)
+        self.h = np.array([q.h for q in ip], dtype=float)
+        self.F = np.stack([np.asarray(q.F)[:, 0] for q in ip], axis=1)   # (power, segments)
+        self.y_old = np.array([q.y_old[0] for q in ip], dtype=float)
+
+    def __call__(self, t):
+        """The solution at ``t`` (any shape). [units of the solution]"""
+        t = np.asarray(t, dtype=float)
+        flat = t.reshape(-1)
+        seg = np.clip(np.searchsorted(self.ts_sorted, flat, side=self.side) - 1, 0, self.n - 1)
+        if not self.ascending:
+            seg = self.n - 1 - seg
+        x = (flat - self.t_old[seg]) / self.h[seg]
+        y = np.zeros(flat.shape)
+        for i, f in enumerate(self.F[::-1]):
+            y += f[seg]
+            y *= x if i % 2 == 0 else 1 - x
+        y += self.y_old[seg]
+        return y.reshape(t.shape)
