@@ -471,10 +471,10 @@ class Corner:
         ts = tracer.t_sing.get(0, piece.t_lo - (piece.t_hi - piece.t_lo))
         self.ts = ts
 
-        def fun(e, y):
-            t = ts + np.exp(y)
-            vel, _, _ = tracer._rates(0, t, np.array([e]))
-            return 1.0 / (vel * (t - ts))
+        def fun(e, y):   # one equation: scalars (numpy's per-call cost exceeds the arithmetic)
+            d = math.exp(float(y[0]))
+            vel, _, _ = tracer._rates(0, ts + d, min(max(float(e), 1e-12), 1.0))
+            return np.array([1.0 / (float(vel) * d)])
 
         def bottom(e, y):   # the last arc reached
             return y[0] - math.log(piece.t_lo - ts)
