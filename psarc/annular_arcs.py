@@ -201,29 +201,25 @@ def label_through(point, theta_a, alpha, theta_w, s=1):
 
 
 def _residual_and_jacobian(u, t, piece: InnerPiece, alpha, theta_w, s=1):
-    """Contact conditions ``F(u; t)``, their Jacobian ``dF/du`` and ``dF/dt``."""
-    l, R, th = u
-    e_w = np.array([math.sin(alpha), math.cos(alpha)])
-    q0 = np.asarray(piece.origin, float)
-    d = np.asarray(piece.direction, float)
-    dn = unit_normal(theta_w, s) - unit_normal(th, s)
+    """Contact conditions ``F(u; t)``, their Jacobian ``dF/du`` and ``dF/dt`` (in floats: one arc
+    at a time, numpy's per-call cost would exceed the arithmetic)."""
+    l, R, th = (float(x) for x in u)
+    ez, ex = math.sin(alpha), math.cos(alpha)
+    (q0z, q0x), (dz, dx) = (float(x) for x in piece.origin), (float(x) for x in piece.direction)
+    st, ct = math.sin(th), math.cos(th)
+    dnz, dnx = math.sin(theta_w) - st, s * math.cos(theta_w) - s * ct   # n(theta_w) - n(theta)
     r = float(piece.wall_label(t))
-    F = np.empty(3)
-    F[:2] = r * e_w - q0 - l * d - R * dn
-    Jm = np.zeros((3, 3))
-    Jm[:2, 0] = -d
-    Jm[:2, 1] = -dn
-    Jm[:2, 2] = R * np.array([math.cos(th), -s * math.sin(th)])
-    F_t = np.zeros(3)
+    F = [r * ez - q0z - l * dz - R * dnz, r * ex - q0x - l * dx - R * dnx]
+    Jm = [[-dz, -dnz, R * ct], [-dx, -dnx, R * (-s * st)]]
     if piece.kind == LINE:
-        F[2] = th - piece.theta_c
-        Jm[2, 2] = 1.0
-        F_t[:2] = e_w
+        F.append(th - piece.theta_c)
+        Jm.append([0.0, 0.0, 1.0])
+        F_t = [ez, ex, 0.0]
     else:
-        F[2] = l - (piece.t_hi - t)
-        Jm[2, 0] = 1.0
-        F_t[2] = 1.0
-    return F, Jm, F_t
+        F.append(l - (piece.t_hi - t))
+        Jm.append([1.0, 0.0, 0.0])
+        F_t = [0.0, 0.0, 1.0]
+    return np.array(F), np.array(Jm), np.array(F_t)
 
 
 def _residual_terms(u, r, t, piece: InnerPiece):
