@@ -124,10 +124,10 @@ def test_a_hopper_at_the_length_bounds_is_finite():
 
 
 # the rat-hole inputs that once gave NaN, -1.8e22 Pa or ran for minutes
+VANISHING_CELLS = dict(phi_deg=40.5, phi_w_deg=5.15, rho_kg_m3=147.8, cohesion_Pa=1.6, J=3.9e7,
+                       alpha_deg=66.8, height_m=0.0122, outlet_half_width_m=0.0015,
+                       rathole_top_diameter_m=0.0373, apex_cutoff=3e-12, n_cells=401)
 GARBAGE = [
-    dict(phi_deg=40.5, phi_w_deg=5.15, rho_kg_m3=147.8, cohesion_Pa=1.6, J=3.9e7,
-         alpha_deg=66.8, height_m=0.0122, outlet_half_width_m=0.0015,
-         rathole_top_diameter_m=0.0373, apex_cutoff=3e-12, n_cells=401),
     dict(phi_deg=64.9, phi_w_deg=5.42, cohesion_Pa=172.0, alpha_deg=62.6, height_m=1.9e-3,
          outlet_half_width_m=2.0e-3, rathole_half_angle_deg=8.2, n_cells=19, apex_cutoff=1e-9),
     dict(phi_deg=64.9, phi_w_deg=5.42, cohesion_Pa=172.0, alpha_deg=62.6, height_m=1.9e-3,
@@ -143,6 +143,15 @@ def test_unresolved_rathole_fields_are_refused_not_returned(kw):
         psarc.solve("rathole3d", method="accurate", **kw)
     ex = psarc.solve("rathole3d", method="explicit", **kw)    # the march is sound there
     assert report.check_result(ex) is None
+
+
+@pytest.mark.parametrize("method", ["explicit", "accurate"])
+def test_vanishing_cells_of_the_rat_hole_grid_are_refused(method):
+    # 401 faces of equal crossing time: the narrowest cell's area at the last arc, 9e-14 m
+    # above the outlet edge, cancels to 0 (the march would divide by it)
+    with pytest.raises(ValueError, match=r"cell areas and volumes must be normal doubles .* use "
+                                         r"a larger apex_cutoff"):
+        psarc.solve("rathole3d", method=method, **VANISHING_CELLS)
 
 
 def test_error_estimate_above_the_threshold_is_an_error(monkeypatch):

@@ -17,7 +17,7 @@ import numpy as np
 from .. import material as mat
 from ..annular import rathole_family
 from ..geometry import turning_angle
-from ..grid import MIN_PIECE_STEPS, check_cost, piece_grid
+from ..grid import MIN_PIECE_STEPS, check_cost, check_normal_cells, piece_grid
 from ..params import ANNULAR_GRID_PARAMS, select
 from ..scene import Scene
 from ..solvers.march import courant_numbers
@@ -210,6 +210,8 @@ def jump_grid(family, eta_faces, k_ratio, r_o, n_arcs=None):
         check_cost(n_arcs, n)
     t = [float(piece.t_hi)]
     r_end = float(piece.t_lo)
+    # the narrowest cells of the equal-time faces vanish first towards the outlet edge
+    check_normal_cells(family, eta_faces, [t[0], r_end], [r_end], [t[0]], t[0], r_end)
     for i in range(n):
         A, B = _arc_coefficients(family, t[-1], eta_faces, k_ratio)
         step = A[i] / -B[i + 1]
