@@ -51,7 +51,22 @@ __all__ = [
     "assess",
     "jenike_G_leung_2019",
     "jenike_critical_diameter",
+    "EXAMPLE",
 ]
+
+#: The reference rat-hole example of docs/rathole.md (a process engineer's hopper: phi 40, phi_w
+#: 20, alpha 20 deg, H 3 m, outlet diameter 0.2 m, c 2 kPa, a hole of top diameter 1 m), the
+#: inputs of :func:`psarc.solve` for ``"rathole3d"``.
+EXAMPLE = dict(
+    phi_deg=40.0,
+    phi_w_deg=20.0,
+    alpha_deg=20.0,
+    height_m=3.0,
+    outlet_half_width_m=0.1,
+    rho_kg_m3=1000.0,
+    cohesion_Pa=2000.0,
+    rathole_top_diameter_m=1.0,
+)
 
 
 def face_hoop_stress(z_m, arc_radius_m, half_angle_rad, face_stress_Pa, rho_kg_m3, g=9.81):

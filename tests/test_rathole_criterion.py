@@ -15,6 +15,7 @@ import pytest
 import psarc
 from psarc.loads import unconfined_yield_strength
 from psarc.rathole import (
+    EXAMPLE,
     assess,
     critical_diameter,
     face_hoop_stress,
@@ -25,17 +26,7 @@ from psarc.rathole import (
     stability_index,
 )
 
-# The reference process-engineering example (phi 40, phi_w 20, alpha 20 deg, H 3 m), outlet 0.2 m.
-BASE = dict(
-    phi_deg=40.0,
-    phi_w_deg=20.0,
-    alpha_deg=20.0,
-    height_m=3.0,
-    outlet_half_width_m=0.1,
-    rho_kg_m3=1000.0,
-    cohesion_Pa=2000.0,
-    rathole_top_diameter_m=1.0,
-)
+BASE = EXAMPLE   # the reference rat-hole example of docs/rathole.md
 SIGMA_C = unconfined_yield_strength(BASE["cohesion_Pa"], BASE["phi_deg"])
 
 

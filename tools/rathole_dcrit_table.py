@@ -37,6 +37,7 @@ import _docsection  # noqa: E402
 import psarc  # noqa: E402
 from psarc.loads import unconfined_yield_strength  # noqa: E402
 from psarc.rathole import (  # noqa: E402
+    EXAMPLE,
     critical_diameter,
     face_table,
     jenike_critical_diameter,
@@ -50,16 +51,6 @@ END = "<!-- END GENERATED -->"
 ALPHA = 20.0
 PHIS = (30.0, 35.0, 40.0, 45.0, 50.0, 55.0, 60.0)
 PHI_WS = (10.0, 20.0)
-EXAMPLE = dict(
-    phi_deg=40.0,
-    phi_w_deg=20.0,
-    alpha_deg=20.0,
-    height_m=3.0,
-    outlet_half_width_m=0.1,
-    rho_kg_m3=1000.0,
-    cohesion_Pa=2000.0,
-    rathole_top_diameter_m=1.0,
-)
 
 
 def _g(x, d=3):
