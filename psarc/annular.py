@@ -24,8 +24,9 @@ upward from the hole to the wall)::
 * a *point* (the apex of an insert: a corner), through which passes a fan of arcs whose
   inner angle ``theta_a`` is free.
 
-The pieces, the contact conditions of one arc (unknowns ``u = (l, R, theta_a)``, Newton-Raphson,
-thesis section 3.5.3) and the contact angle at an insert are in :mod:`psarc.annular_arcs`.
+The pieces, the contact conditions of one arc (unknowns ``u = (l, R, theta_a)``, in closed
+form and by Newton-Raphson, thesis section 3.5.3) and the contact angle at an insert are in
+:mod:`psarc.annular_arcs`.
 """
 from __future__ import annotations
 
@@ -68,7 +69,7 @@ class AnnularFamily:
     s : {1, -1}
         Orientation: +1 concave down (centre below), -1 concave up.
 
-    The Newton solution of each label is cached on the (immutable) family.
+    The solution of each label is cached on the (immutable) family.
     """
 
     alpha: float
@@ -113,7 +114,7 @@ class AnnularFamily:
     def arc(self, r: float):
         """Centre, radius and inner angle of one arc, and their derivatives along the march.
 
-        Solved by :func:`psarc.annular_arcs.solve_arc` and cached on the family;
+        Solved by :func:`psarc.annular_arcs.arc_parameters` and cached on the family;
         ``C = W(r) - R n(theta_w)`` (docs/theory-insert.md I-3).
 
         Parameters

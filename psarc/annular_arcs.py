@@ -1,5 +1,5 @@
-"""The arcs of an annular family one at a time: the inner-boundary pieces and the contact
-conditions, solved by Newton-Raphson (docs/theory-insert.md I-1 to I-3).
+"""The arcs of an annular family: the inner-boundary pieces and the contact conditions, solved
+in closed form and by Newton-Raphson (docs/theory-insert.md I-1 to I-3).
 
 Co-ordinates and notation as in :mod:`psarc.annular`: ``z`` horizontal distance from the axis,
 ``x`` vertical, upward, origin at the hopper apex; an arc with wall label ``r`` meets the inner
@@ -10,9 +10,12 @@ wall contact angle ``theta_w``; ``n(theta) = (sin theta, s cos theta)``. The unk
     F1,2(u; r) = W(r) - Q0 - l d - R (n(theta_w) - n(theta_a)) = 0      (arc closes on Q)
     F3(u)      = theta_a - theta_c   (line)   or   l   (point)
 
-by Newton-Raphson with the analytic Jacobian; the r-derivatives of ``u`` follow from the same
-Jacobian (implicit function theorem), ``du/dr = -J^-1 dF/dr``. On a line the conditions are
-affine in ``u`` and in ``r``: :func:`closed_form_line_arc` is the closed form, used as a check.
+by Newton-Raphson with the analytic Jacobian (:func:`solve_arc`, :func:`solve_arcs`); the
+r-derivatives of ``u`` follow from the same Jacobian (implicit function theorem),
+``du/dr = -J^-1 dF/dr``. Both kinds of piece have a closed form (:func:`arc_parameters`: on a
+line the conditions are affine in ``u`` and in ``r``, :func:`closed_form_line_arc`; a pencil's
+arc is the circle through two points with the wall's tangent): the family's arcs
+(:class:`ArcCache`) are the closed form, the Newton-Raphson its independent check (tests).
 The contact angle ``theta_c`` at an insert is :func:`inner_contact_angle` (I-2).
 """
 from __future__ import annotations
@@ -429,16 +432,27 @@ def solve_arcs(ts, piece: InnerPiece, alpha, theta_w, s=1):
 
 
 def arc_parameters(ts, piece: InnerPiece, alpha, theta_w, s=1):
-    r"""Centre, radius and inner angle of many arcs of one piece, and their t-derivatives.
+    r"""Centre, radius and inner angle of many arcs of one piece, and their t-derivatives, in
+    closed form.
 
     .. math:: C = W(r) - R\, n(\theta_w),\qquad W(r) = r\,(\sin\alpha, \cos\alpha)
 
-    with ``(R, theta_a)`` from :func:`solve_arcs` (docs/theory-insert.md I-3).
+    On a line ``theta_a = theta_c`` and ``(l, R)`` solve the 2x2 linear system (I-3c) of
+    :func:`closed_form_line_arc` (Cramer's rule), ``(l', R') = M^-1 e_w``; on a pencil (every
+    arc through the wall point ``W`` with the wall angle, inner end ``Q = Q_0 + l d``,
+    ``l = t_hi - t``), with ``D = Q - W``, ``|Q - C| = R`` gives
+
+    .. math:: R = -\frac{|D|^2}{2\, D \cdot n_w}, \qquad n(\theta_a) = n_w + D / R,
+        \qquad R' = \frac{D \cdot d - R\, D' \cdot n_w}{D \cdot n_w},\quad D' = -d
+
+    the solution of the contact conditions that :func:`solve_arcs` finds by Newton-Raphson (to
+    round-off), with its refusals: a singular Jacobian (its determinant below
+    ``1e-14 max(1, R)``), ``R <= 0`` or a turning angle below ``MIN_TURN``.
 
     Parameters
     ----------
     ts : numpy.ndarray
-        March labels of arcs on ``piece``. [m]
+        March labels of arcs on ``piece``, 1-D. [m]
     piece : InnerPiece
         The inner-boundary piece the arcs end on (line or pencil).
     alpha : float
@@ -453,20 +467,70 @@ def arc_parameters(ts, piece: InnerPiece, alpha, theta_w, s=1):
     p, dp : numpy.ndarray
         ``(z_c, x_c, R, theta_a)`` [m, m, m, rad] and their derivatives along the march label
         [-, -, -, rad/m], shape ``(n, 4)`` each.
+
+    Raises
+    ------
+    ValueError
+        The one :func:`solve_arcs` raises, for the first failing label.
+
+    References
+    ----------
+    docs/theory-insert.md I-3, eqs. (I-3) and (I-3c).
     """
-    u, du = solve_arcs(ts, piece, alpha, theta_w, s=s)
-    n_w = unit_normal(theta_w, s)
-    e_w = np.array([math.sin(alpha), math.cos(alpha)])
-    w = np.asarray(piece.wall_label(ts), dtype=float) * np.ones(ts.size)
-    c = w[:, None] * e_w - u[:, 1:2] * n_w
-    dc = (e_w if piece.kind == LINE else 0.0 * e_w) - du[:, 1:2] * n_w
-    return (np.column_stack([c, u[:, 1:]]), np.column_stack([dc, du[:, 1:]]))
+    ts = np.asarray(ts, dtype=float)
+    ez, ex = math.sin(alpha), math.cos(alpha)
+    (q0z, q0x), (dz, dx) = (float(x) for x in piece.origin), (float(x) for x in piece.direction)
+    nwz, nwx = math.sin(theta_w), s * math.cos(theta_w)
+    p, dp = np.empty((ts.size, 4)), np.empty((ts.size, 4))
+    with np.errstate(all="ignore"):
+        if piece.kind == LINE:
+            th = piece.theta_c
+            dnz, dnx = nwz - math.sin(th), nwx - s * math.cos(th)   # n(theta_w) - n(theta_c)
+            r = ts - piece.shift
+            bz, bx = r * ez - q0z, r * ex - q0x
+            det = np.float64(dz * dnx - dx * dnz)   # divides to inf, not ZeroDivisionError
+            R = (dz * bx - dx * bz) / det
+            R_t = (dz * ex - dx * ez) / det
+            p[:, 0], p[:, 1] = r * ez - R * nwz, r * ex - R * nwx
+            p[:, 3] = th
+            dp[:, 0], dp[:, 1], dp[:, 3] = ez - R_t * nwz, ex - R_t * nwx, 0.0
+        else:
+            l = piece.t_hi - ts
+            wz, wx = piece.shift * ez, piece.shift * ex
+            Dz, Dx = q0z + l * dz - wz, q0x + l * dx - wx
+            Dn = Dz * nwz + Dx * nwx
+            R = -(Dz * Dz + Dx * Dx) / (2.0 * Dn)
+            R_t = ((Dz * dz + Dx * dx) + R * (dz * nwz + dx * nwx)) / Dn
+            nz, nx = Dz / R + nwz, Dx / R + nwx                        # n(theta_a)
+            nz_t, nx_t = -(dz + Dz * R_t / R) / R, -(dx + Dx * R_t / R) / R
+            th = np.arctan2(nz, s * nx)
+            p[:, 0], p[:, 1], p[:, 3] = wz - R * nwz, wx - R * nwx, th
+            dp[:, 0], dp[:, 1], dp[:, 3] = -R_t * nwz, -R_t * nwx, s * (nx * nz_t - nz * nx_t)
+            # det of the Newton-Raphson Jacobian: R (s dn_z sin(theta_a) + dn_x cos(theta_a))
+            det = R * (s * (nwz - nz) * np.sin(th) + (nwx - nx) * np.cos(th))
+        p[:, 2], dp[:, 2] = R, R_t
+        bad = ~(np.all(np.isfinite(p), axis=1) & np.all(np.isfinite(dp), axis=1)
+                & (np.abs(det) >= 1e-14 * np.maximum(1.0, np.abs(R))))
+    if np.any(bad):
+        raise ValueError(f"no arc with label t={ts[np.argmax(bad)]:.6g} m on the {piece.name}: "
+                         "the contact conditions are singular (arc tangent to the surface or "
+                         "degenerate)")
+    invalid = ~((p[:, 2] > 0.0) & (theta_w - p[:, 3] >= MIN_TURN))
+    if np.any(invalid):
+        i = int(np.argmax(invalid))
+        raise ValueError(
+            f"no annulus arc with label t={ts[i]:.6g} m on the {piece.name}: radius "
+            f"{p[i, 2]:.4g} m, turning angle {math.degrees(theta_w - p[i, 3]):.4g} deg "
+            f"(needs R > 0 and a turning angle of at least {math.degrees(MIN_TURN):.3g} deg)"
+        )
+    return p, dp
 
 
 class ArcCache:
-    """The solved arcs of a family, cached on it: sorted labels with their ``p, dp`` rows
-    (:func:`arc_parameters`, two or more labels at a time) and a dict of the arcs solved one at
-    a time (:func:`solve_arc`); an arc once solved keeps its values."""
+    """The solved arcs of a family, cached on it: sorted labels with their ``p, dp`` rows (the
+    closed form, :func:`arc_parameters`) and a dict of the arcs solved one at a time by
+    Newton-Raphson (:func:`solve_arc`, as the legacy ports solve them); an arc once solved keeps
+    its values."""
 
     def __init__(self, family):
         self.family = family
@@ -481,7 +545,7 @@ class ArcCache:
 
     def one(self, key: float):
         """``p, dp`` of the arc ``key`` (``(z_c, x_c, R, theta_a)`` [m, m, m, rad] and their
-        t-derivatives), solved by :func:`solve_arc` if not cached.
+        t-derivatives), by :func:`solve_arc` if not cached.
 
         Parameters
         ----------
@@ -508,8 +572,8 @@ class ArcCache:
         return self.single[key]
 
     def many(self, flat):
-        """``p, dp`` of the arcs ``flat``: two or more uncached labels solved together, piece by
-        piece (the lower piece at a shared end), by :func:`arc_parameters`; one by :meth:`one`.
+        """``p, dp`` of the arcs ``flat``: the uncached labels solved together, piece by piece
+        (the lower piece at a shared end), by :func:`arc_parameters`.
 
         Parameters
         ----------
@@ -525,7 +589,7 @@ class ArcCache:
         todo = np.unique(flat[~self._find(flat)[1]])
         if self.single:
             todo = todo[np.array([x not in self.single for x in todo.tolist()], dtype=bool)]
-        if todo.size >= 2:
+        if todo.size:
             owner = np.full(todo.size, -1)
             for j, piece in enumerate(fam.pieces):  # later pieces take precedence (piece_of)
                 tol = 1e-12 * max(1.0, abs(piece.t_hi))

@@ -1,9 +1,12 @@
-"""The batched Newton-Raphson of the annular arcs equals the scalar one (psarc.annular)."""
+"""The batched Newton-Raphson of the annular arcs equals the scalar one, and the closed forms of
+the family's arcs equal both (psarc.annular_arcs)."""
+import dataclasses
+
 import numpy as np
 import pytest
 
 import psarc
-from psarc.annular_arcs import solve_arc, solve_arcs
+from psarc.annular_arcs import arc_parameters, solve_arc, solve_arcs
 
 
 @pytest.mark.parametrize("case,kw", [
@@ -28,3 +31,48 @@ def test_batched_arcs_equal_scalar_arcs(case, kw):
             np.testing.assert_allclose(ub[:2], us[:2], rtol=1e-13, atol=1e-13 * scale)
             assert abs(ub[2] - us[2]) <= 1e-13
             np.testing.assert_allclose(dub, dus, rtol=1e-11, atol=1e-11)
+
+
+@pytest.mark.parametrize("case,kw", [
+    ("insert3d", dict()),
+    ("insert3d", dict(state="active")),
+    ("insert3d", dict(insert_half_angle_deg=20.0, insert_base_radius_m=0.25)),
+    ("insert3d", dict(phi_wi_deg=27.0, state="active")),
+    ("rathole3d", dict(cohesion_Pa=2000.0, rathole_half_angle_deg=5.0)),
+])
+def test_closed_form_arcs_equal_newton_raphson(case, kw):
+    # The family's arcs (closed forms I-3c, I-3d) against the Newton-Raphson of the contact
+    # conditions: the same arcs to round-off (lengths to the arc's radius, angles absolute;
+    # the t-derivatives to the piece's largest).
+    fam = psarc.build_scene(case, n_cells=6, **kw).family
+    for piece in fam.pieces:
+        ts = np.linspace(piece.t_lo, piece.t_hi, 33)
+        if piece is fam.pieces[-1]:
+            ts = ts[1:]
+        p, dp = arc_parameters(ts, piece, fam.alpha, fam.theta_w, s=fam.s)
+        u, du = solve_arcs(ts, piece, fam.alpha, fam.theta_w, s=fam.s)
+        R = u[:, 1]
+        np.testing.assert_allclose(p[:, 2], R, rtol=1e-13)
+        assert np.max(np.abs(p[:, 3] - u[:, 2])) <= 1e-14
+        n_w = np.array([np.sin(fam.theta_w), fam.s * np.cos(fam.theta_w)])
+        w = piece.wall_label(ts)[:, None] * np.array([np.sin(fam.alpha), np.cos(fam.alpha)])
+        assert np.max(np.abs(p[:, :2] - (w - R[:, None] * n_w)) / R[:, None]) <= 1e-13
+        assert np.max(np.abs(dp[:, 2:] - du[:, 1:])) <= 1e-13 * np.max(np.abs(du[:, 1:]))
+
+
+def test_closed_form_arcs_refuse_as_newton_raphson():
+    fam = psarc.build_scene("insert3d", n_cells=6).family
+    ins = fam.pieces[-1]
+    # a line far below the wall contact: the arc would need a negative radius
+    low = dataclasses.replace(ins, origin=(0.0, 1.5), direction=(0.5, -np.sqrt(0.75)))
+    # a line parallel to n(theta_w) - n(theta_c): the contact conditions are singular
+    dn = np.array([np.sin(fam.theta_w) - np.sin(ins.theta_c),
+                   np.cos(fam.theta_w) - np.cos(ins.theta_c)])
+    par = dataclasses.replace(ins, direction=tuple(dn / np.linalg.norm(dn)))
+    ts = np.array([0.1, 0.2])
+    for piece, match in ((low, "no annulus arc with label t=0.1 m"),
+                         (par, "no arc with label t=0.1 m on the insert: the contact "
+                               "conditions are singular")):
+        for solve in (arc_parameters, solve_arcs):
+            with pytest.raises(ValueError, match=match):
+                solve(ts, piece, fam.alpha, fam.theta_w)

@@ -145,8 +145,8 @@ def equal_time_faces(family, k_ratio, r_top, n_cells, n_samples=FACE_SAMPLES):
         A characteristic of the top arc does not move towards the wall (``b_hat >= 0``).
     """
     eta = np.linspace(0.0, 1.0, n_samples + 1)
-    p, _ = family.arcs(np.array([r_top]))
-    R, th_a = float(p[0, 2]), float(p[0, 3])
+    p, _ = family.arc(r_top)   # by Newton-Raphson, as the legacy ports: their faces, to the bit
+    R, th_a = float(p[2]), float(p[3])
     b_hat = family.flux_coefficient_2d(np.array([r_top]), eta, k_ratio)[0]
     if not np.all(b_hat < 0.0):
         raise ValueError("the rat hole's characteristics must all move towards the wall on the "
