@@ -238,8 +238,9 @@ def piece_grid(family, r_hi, r_lo, r_singular, eta_faces, k_ratio, n_steps=None,
     """Arc labels from ``r_hi`` down to ``r_lo`` with steps equidistributing the Courant number.
 
     ``int c(r) dr`` (``c`` from :func:`unit_courant`, sampled geometrically towards
-    ``r_singular``, where ``c`` grows like ``1/(r - r_singular)``) is split into ``n_steps``
-    equal parts, ``n_steps = ceil(integral / courant)`` by default.
+    ``r_singular``, where ``c`` grows like ``1/(r - r_singular)``: :func:`courant_integral`) is
+    split into ``n_steps`` equal parts, ``n_steps = ceil(integral / courant)`` by default
+    (:func:`split_integral`).
 
     Parameters
     ----------
@@ -267,15 +268,74 @@ def piece_grid(family, r_hi, r_lo, r_singular, eta_faces, k_ratio, n_steps=None,
     integral : float
         ``int c(r) dr`` over the piece: the number of unit-Courant steps. [-]
     """
+    samples, cum = courant_integral(family, r_hi, r_lo, r_singular, eta_faces, k_ratio,
+                                    n_samples)
+    return split_integral(samples, cum, r_hi, r_lo, n_steps, courant), float(cum[-1])
+
+
+def courant_integral(family, r_hi, r_lo, r_singular, eta_faces, k_ratio, n_samples=120):
+    """The Courant number per unit step sampled along a piece, and its running integral.
+
+    Samples ``r_singular + (r_hi - r_singular) q^u``, ``q = (r_lo - r_singular)/(r_hi -
+    r_singular)``, ``u`` uniform on [0, 1]; the integral ``int c(r) dr`` from ``r_hi`` by the
+    trapezoidal rule.
+
+    Parameters
+    ----------
+    family : psarc.annular.AnnularFamily
+        An annular arc family.
+    r_hi, r_lo : float
+        Labels of the piece's upper and lower end. [m]
+    r_singular : float
+        Label where the Courant number per unit step grows without bound. [m]
+    eta_faces : ndarray
+        Cell faces across the arc. [-]
+    k_ratio : float
+        ``sigma_theta' / sigma_R'``. [-]
+    n_samples : int
+        Samples of the Courant number per unit step along the piece. [-]
+
+    Returns
+    -------
+    samples : ndarray
+        Labels from ``r_hi`` to ``r_lo``. [m]
+    cum : ndarray
+        ``int c(r) dr`` from ``r_hi`` to each sample. [-]
+    """
     t = np.linspace(0.0, 1.0, n_samples)
     d_hi, d_lo = r_hi - r_singular, r_lo - r_singular
     samples = r_singular + d_hi * (d_lo / d_hi) ** t
     c = unit_courant(family, samples, eta_faces, k_ratio)
     cum = np.concatenate([[0.0], np.cumsum(0.5 * (c[1:] + c[:-1]) * (samples[:-1] - samples[1:]))])
+    return samples, cum
+
+
+def split_integral(samples, cum, r_hi, r_lo, n_steps=None, courant=0.8):
+    """Labels splitting the running integral ``cum`` of :func:`courant_integral` into equal parts.
+
+    Parameters
+    ----------
+    samples : ndarray
+        Labels from ``r_hi`` to ``r_lo``. [m]
+    cum : ndarray
+        ``int c(r) dr`` from ``r_hi`` to each sample. [-]
+    r_hi, r_lo : float
+        Labels of the piece's upper and lower end, the first and the last label. [m]
+    n_steps : int, optional
+        Number of steps; default ``max(MIN_PIECE_STEPS, ceil(cum[-1] / courant))``.
+    courant : float
+        Target Courant number of each step. [-]
+
+    Returns
+    -------
+    ndarray
+        ``n_steps + 1`` labels from ``r_hi`` to ``r_lo``, linear in the integral between the
+        samples. [m]
+    """
     n = max(MIN_PIECE_STEPS, math.ceil(cum[-1] / courant)) if n_steps is None else int(n_steps)
     r = np.interp(np.linspace(0.0, cum[-1], n + 1), cum, samples)
     r[0], r[-1] = r_hi, r_lo
-    return r, float(cum[-1])
+    return r
 
 
 def _step_courant(family, t, eta_faces, k_ratio):
@@ -317,10 +377,9 @@ def family_grid(family, eta_faces, k_ratio, n_arcs=None, axis_grid=None,
     """
     pieces = family.pieces
     sing = singular_labels or [0.0] * len(pieces)
-    auto = []
-    for p, ts in zip(pieces, sing, strict=True):
-        _, integral = piece_grid(family, p.t_hi, p.t_lo, ts, eta_faces, k_ratio)
-        auto.append(max(MIN_PIECE_STEPS, math.ceil(integral / 0.8)))
+    integrals = [courant_integral(family, p.t_hi, p.t_lo, ts, eta_faces, k_ratio)
+                 for p, ts in zip(pieces, sing, strict=True)]
+    auto = [max(MIN_PIECE_STEPS, math.ceil(cum[-1] / 0.8)) for _, cum in integrals]
     n_cells = eta_faces.size - 1
     check_cost(sum(auto) if n_arcs is None else n_arcs, n_cells,
                what="the stable grid needs" if n_arcs is None else "the grid has")
@@ -332,7 +391,7 @@ def family_grid(family, eta_faces, k_ratio, n_arcs=None, axis_grid=None,
                 f"n_arcs must be at least the number of arc pieces ({len(pieces)}); got {n_arcs}"
             )
         counts = _shares(n_arcs, auto)
-    t = _labels(family, eta_faces, k_ratio, sing, counts, axis_grid)
+    t = _labels(family, integrals, counts, axis_grid)
     if n_arcs is None:
         # The sampled Courant integral can miss a sharp peak (an insert nearly touching the
         # wall): split every step whose measured Courant number exceeds 0.9 (docs/numerics.md).
@@ -353,7 +412,7 @@ def family_grid(family, eta_faces, k_ratio, n_arcs=None, axis_grid=None,
             for _ in range(40):
                 if n_ok > MAX_ARCS or n_ok * n_cells > MAX_GRID_CELLS:
                     break
-                t_ok = _labels(family, eta_faces, k_ratio, sing, _shares(n_ok, auto), None)
+                t_ok = _labels(family, integrals, _shares(n_ok, auto), None)
                 if np.max(_step_courant(family, t_ok, eta_faces, k_ratio)) <= 1.0 + 1e-12:
                     break
                 n_ok = math.ceil(n_ok * 1.1)
@@ -373,14 +432,15 @@ def _shares(n_arcs, auto):
     return counts
 
 
-def _labels(family, eta_faces, k_ratio, sing, counts, axis_grid):
-    """March labels of every piece with ``counts`` steps (None: automatic), top down."""
+def _labels(family, integrals, counts, axis_grid):
+    """March labels of every piece with ``counts`` steps (None: automatic), top down, from the
+    pieces' Courant integrals (:func:`courant_integral`)."""
     parts = []
-    for i, (p, ts, n) in enumerate(zip(family.pieces, sing, counts, strict=True)):
+    for i, (p, (samples, cum), n) in enumerate(zip(family.pieces, integrals, counts, strict=True)):
         if i == 0 and axis_grid is not None and n is None:
             g = np.asarray(axis_grid, dtype=float)
         else:
-            g, _ = piece_grid(family, p.t_hi, p.t_lo, ts, eta_faces, k_ratio, n_steps=n)
+            g = split_integral(samples, cum, p.t_hi, p.t_lo, n_steps=n)
         parts.append(g if i == 0 else g[1:])
     return np.concatenate(parts)
 

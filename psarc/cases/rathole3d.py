@@ -17,7 +17,13 @@ import numpy as np
 from .. import material as mat
 from ..annular import rathole_family
 from ..geometry import turning_angle
-from ..grid import MIN_PIECE_STEPS, check_cost, check_normal_cells, piece_grid
+from ..grid import (
+    MIN_PIECE_STEPS,
+    check_cost,
+    check_normal_cells,
+    courant_integral,
+    split_integral,
+)
 from ..params import ANNULAR_GRID_PARAMS, select
 from ..scene import Scene
 from ..solvers.march import courant_numbers
@@ -224,13 +230,12 @@ def jump_grid(family, eta_faces, k_ratio, r_o, n_arcs=None):
             t = t[:1]        # arc, the wall sees no jump; equidistributed steps from the top
             break
     n = len(t) - 1
-    _, integral = piece_grid(family, t[-1], r_end, r_o, eta_faces, k_ratio, n_steps=1)
-    auto = n + max(MIN_PIECE_STEPS, math.ceil(integral / 0.8))
+    samples, cum = courant_integral(family, t[-1], r_end, r_o, eta_faces, k_ratio)
+    auto = n + max(MIN_PIECE_STEPS, math.ceil(float(cum[-1]) / 0.8))
     check_cost(auto if n_arcs is None else n_arcs, eta_faces.size - 1,
                what="the stable grid needs" if n_arcs is None else "the grid has")
     n_below = auto - n if n_arcs is None else n_arcs - n
-    below, _ = piece_grid(family, t[-1], r_end, r_o, eta_faces, k_ratio,
-                          n_steps=max(n_below, 1))
+    below = split_integral(samples, cum, t[-1], r_end, n_steps=max(n_below, 1))
     if n_arcs is not None:
         A = family.projected_area(below, eta_faces)
         B = family.flux_coefficient(below[:-1], eta_faces, k_ratio)
