@@ -266,10 +266,25 @@ class AnnularFamily:
         ----------
         docs/theory-insert.md I-1, eq. (I-1).
         """
-        p, _ = self.arcs(r)
+        p, _, st, ct = self._trig(r, eta)
+        ex = self._ex(r)
+        zc, xc, R = (ex(p[..., k]) for k in range(3))
+        return zc + R * st, xc + self.s * R * ct
+
+    def _trig(self, r, eta):
+        """Arc parameters of ``r`` and the sine and cosine of ``theta`` at ``eta``."""
+        p, dp = self.arcs(r)
         th = self._theta(p, eta)
-        zc, xc, R = (p[..., k][..., None] if np.ndim(r) else p[k] for k in range(3))
-        return zc + R * np.sin(th), xc + self.s * R * np.cos(th)
+        return p, dp, np.sin(th), np.cos(th)
+
+    @staticmethod
+    def _ex(r):
+        """A trailing axis for ``eta`` on the per-arc values of an array of labels."""
+        return (lambda a: a[..., None]) if np.ndim(r) else (lambda a: a)
+
+    def _z(self, r, p, st):
+        ex = self._ex(r)
+        return ex(p[..., 0]) + ex(p[..., 2]) * st
 
     def r_derivatives(self, r, eta):
         """Derivatives of the position along the march label at fixed ``eta``.
@@ -286,13 +301,14 @@ class AnnularFamily:
         z_r, x_r : numpy.ndarray
             ``dz/dr`` and ``dx/dr`` (broadcast as :meth:`points`). [-]
         """
-        p, dp = self.arcs(r)
-        th = self._theta(p, eta)
-        ex = (lambda a: a[..., None]) if np.ndim(r) else (lambda a: a)
+        p, dp, st, ct = self._trig(r, eta)
+        return self._r_derivatives(r, p, dp, st, ct, eta)
+
+    def _r_derivatives(self, r, p, dp, st, ct, eta):
+        ex = self._ex(r)
         zc_r, xc_r, R_r, tha_r = (ex(dp[..., k]) for k in range(4))
         R = ex(p[..., 2])
         th_r = tha_r * (1.0 - np.asarray(eta, dtype=float))
-        st, ct = np.sin(th), np.cos(th)
         return zc_r + R_r * st + R * ct * th_r, xc_r + self.s * (R_r * ct - R * st * th_r)
 
     def eta_derivatives(self, r, eta):
@@ -341,9 +357,11 @@ class AnnularFamily:
         numpy.ndarray
             :math:`\hat b` (broadcast as :meth:`points`). [-]
         """
-        th = self.theta(eta, r)
-        st, ct = np.sin(th), np.cos(th)
-        z_r, x_r = self.r_derivatives(r, eta)
+        p, dp, st, ct = self._trig(r, eta)
+        return self._flux_2d(r, p, dp, st, ct, eta, k_ratio)
+
+    def _flux_2d(self, r, p, dp, st, ct, eta, k_ratio):
+        z_r, x_r = self._r_derivatives(r, p, dp, st, ct, eta)
         h = ct * x_r + self.s * st * z_r
         m = ct * z_r - self.s * st * x_r
         return -(self.s * h * st * k_ratio + m * ct)
@@ -369,8 +387,8 @@ class AnnularFamily:
         ----------
         docs/theory-insert.md I-4.
         """
-        z, _ = self.points(r, eta)
-        return z * self.flux_coefficient_2d(r, eta, k_ratio)
+        p, dp, st, ct = self._trig(r, eta)
+        return self._z(r, p, st) * self._flux_2d(r, p, dp, st, ct, eta, k_ratio)
 
     def projected_area(self, r, eta_faces):
         """``Delta(z^2)/2`` of each cell of arc(s) ``r``: the cell's vertical-force coefficient.
@@ -391,7 +409,8 @@ class AnnularFamily:
         ----------
         docs/theory-insert.md I-5.
         """
-        z, _ = self.points(r, eta_faces)
+        p, _ = self.arcs(r)
+        z = self._z(r, p, np.sin(self._theta(p, eta_faces)))
         return np.diff(0.5 * z * z, axis=-1)
 
     def cell_volume(self, r_lo, r_hi, eta_faces):
