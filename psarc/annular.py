@@ -24,9 +24,8 @@ upward from the hole to the wall)::
 * a *point* (the apex of an insert: a corner), through which passes a fan of arcs whose
   inner angle ``theta_a`` is free.
 
-The pieces, the contact conditions of one arc (unknowns ``u = (l, R, theta_a)``, in closed
-form and by Newton-Raphson, thesis section 3.5.3) and the contact angle at an insert are in
-:mod:`psarc.annular_arcs`.
+The pieces, the contact conditions of one arc (``u = (l, R, theta_a)``: closed forms and
+Newton-Raphson, thesis section 3.5.3) and the insert's contact angle: :mod:`psarc.annular_arcs`.
 """
 from __future__ import annotations
 
@@ -47,6 +46,11 @@ from .annular_arcs import (
 from .geometry import polygon_moment, segment_area_and_moment
 
 ANNULAR = "annular"
+
+
+def _along(r, a):
+    """Per-arc values ``a`` with a trailing axis for ``eta`` if ``r`` is an array of labels."""
+    return a[..., None] if np.ndim(r) else a
 
 
 @dataclass(frozen=True, eq=False)
@@ -267,24 +271,13 @@ class AnnularFamily:
         docs/theory-insert.md I-1, eq. (I-1).
         """
         p, _, st, ct = self._trig(r, eta)
-        ex = self._ex(r)
-        zc, xc, R = (ex(p[..., k]) for k in range(3))
+        zc, xc, R = (_along(r, p[..., k]) for k in range(3))
         return zc + R * st, xc + self.s * R * ct
 
-    def _trig(self, r, eta):
-        """Arc parameters of ``r`` and the sine and cosine of ``theta`` at ``eta``."""
+    def _trig(self, r, eta):   # the arcs of r, and sin, cos of theta at eta
         p, dp = self.arcs(r)
         th = self._theta(p, eta)
         return p, dp, np.sin(th), np.cos(th)
-
-    @staticmethod
-    def _ex(r):
-        """A trailing axis for ``eta`` on the per-arc values of an array of labels."""
-        return (lambda a: a[..., None]) if np.ndim(r) else (lambda a: a)
-
-    def _z(self, r, p, st):
-        ex = self._ex(r)
-        return ex(p[..., 0]) + ex(p[..., 2]) * st
 
     def r_derivatives(self, r, eta):
         """Derivatives of the position along the march label at fixed ``eta``.
@@ -305,9 +298,8 @@ class AnnularFamily:
         return self._r_derivatives(r, p, dp, st, ct, eta)
 
     def _r_derivatives(self, r, p, dp, st, ct, eta):
-        ex = self._ex(r)
-        zc_r, xc_r, R_r, tha_r = (ex(dp[..., k]) for k in range(4))
-        R = ex(p[..., 2])
+        zc_r, xc_r, R_r, tha_r = (_along(r, dp[..., k]) for k in range(4))
+        R = _along(r, p[..., 2])
         th_r = tha_r * (1.0 - np.asarray(eta, dtype=float))
         return zc_r + R_r * st + R * ct * th_r, xc_r + self.s * (R_r * ct - R * st * th_r)
 
@@ -328,9 +320,7 @@ class AnnularFamily:
         """
         p, _ = self.arcs(r)
         th = self._theta(p, eta)
-        ex = (lambda a: a[..., None]) if np.ndim(r) else (lambda a: a)
-        R = ex(p[..., 2])
-        turn = ex(self.theta_w - p[..., 3])
+        R, turn = _along(r, p[..., 2]), _along(r, self.theta_w - p[..., 3])
         return R * np.cos(th) * turn, -self.s * R * np.sin(th) * turn
 
     # ---- coefficients of the conservation law ---------------------------------------------
@@ -388,7 +378,8 @@ class AnnularFamily:
         docs/theory-insert.md I-4.
         """
         p, dp, st, ct = self._trig(r, eta)
-        return self._z(r, p, st) * self._flux_2d(r, p, dp, st, ct, eta, k_ratio)
+        z = _along(r, p[..., 0]) + _along(r, p[..., 2]) * st
+        return z * self._flux_2d(r, p, dp, st, ct, eta, k_ratio)
 
     def projected_area(self, r, eta_faces):
         """``Delta(z^2)/2`` of each cell of arc(s) ``r``: the cell's vertical-force coefficient.
@@ -410,8 +401,31 @@ class AnnularFamily:
         docs/theory-insert.md I-5.
         """
         p, _ = self.arcs(r)
-        z = self._z(r, p, np.sin(self._theta(p, eta_faces)))
+        z = _along(r, p[..., 0]) + _along(r, p[..., 2]) * np.sin(self._theta(p, eta_faces))
         return np.diff(0.5 * z * z, axis=-1)
+
+    def coefficients(self, r, eta_faces, k_ratio: float):
+        r""":meth:`projected_area` ``A`` and :meth:`flux_coefficient` ``B`` of arcs ``r`` at once
+        (their angles evaluated once; the same values; docs/theory-insert.md I-4, I-5).
+
+        Parameters
+        ----------
+        r : float or array_like
+            March labels of the arcs. [m]
+        eta_faces : array_like
+            Positions of the cell faces along the arc, increasing from 0 to 1. [-]
+        k_ratio : float
+            :math:`k = \sigma_\theta' / \sigma_R'`. [-]
+
+        Returns
+        -------
+        A, B : numpy.ndarray
+            Per cell [m2/rad] and per face [m].
+        """
+        p, dp, st, ct = self._trig(r, eta_faces)
+        z = _along(r, p[..., 0]) + _along(r, p[..., 2]) * st
+        return (np.diff(0.5 * z * z, axis=-1),
+                z * self._flux_2d(r, p, dp, st, ct, eta_faces, k_ratio))
 
     def cell_volume(self, r_lo, r_hi, eta_faces):
         """Exact volume per radian of azimuth of the cells between arcs ``r_hi`` (upper) and

@@ -528,9 +528,9 @@ def arc_parameters(ts, piece: InnerPiece, alpha, theta_w, s=1):
 
 class ArcCache:
     """The solved arcs of a family, cached on it: sorted labels with their ``p, dp`` rows (the
-    closed form, :func:`arc_parameters`) and a dict of the arcs solved one at a time by
-    Newton-Raphson (:func:`solve_arc`, as the legacy ports solve them); an arc once solved keeps
-    its values."""
+    closed form, :func:`arc_parameters`) and a dict of the arcs solved one at a time (by
+    Newton-Raphson, :func:`solve_arc`, as the legacy ports solve them, in :meth:`one`; in closed
+    form, a lone new label of :meth:`many`); an arc once solved keeps its values."""
 
     def __init__(self, family):
         self.family = family
@@ -589,7 +589,11 @@ class ArcCache:
         todo = np.unique(flat[~self._find(flat)[1]])
         if self.single:
             todo = todo[np.array([x not in self.single for x in todo.tolist()], dtype=bool)]
-        if todo.size:
+        if todo.size == 1:   # one arc (a sequential grid's next label): no re-sorting of the cache
+            key = float(todo[0])
+            p, dp = arc_parameters(todo, fam.piece_of(key), fam.alpha, fam.theta_w, s=fam.s)
+            self.single[key] = (p[0], dp[0])
+        elif todo.size:
             owner = np.full(todo.size, -1)
             for j, piece in enumerate(fam.pieces):  # later pieces take precedence (piece_of)
                 tol = 1e-12 * max(1.0, abs(piece.t_hi))

@@ -225,8 +225,7 @@ def unit_courant(family, r, eta_faces, k_ratio):
         The largest Courant number of each arc per metre of step. [1/m]
     """
     r = np.atleast_1d(np.asarray(r, dtype=float))
-    A = family.projected_area(r, eta_faces)
-    B = family.flux_coefficient(r, eta_faces, k_ratio)
+    A, B = family.coefficients(r, eta_faces, k_ratio)
     return np.max(courant_numbers(A, B, 1.0), axis=1)
 
 
@@ -340,8 +339,12 @@ def split_integral(samples, cum, r_hi, r_lo, n_steps=None, courant=0.8):
 
 def _step_courant(family, t, eta_faces, k_ratio):
     """Largest Courant number of every step of the labels ``t`` (top down). [-]"""
-    A = family.projected_area(t, eta_faces)
-    B = family.flux_coefficient(t[:-1], eta_faces, k_ratio)
+    if hasattr(family, "coefficients"):   # an annular family: both in one evaluation
+        A, B = family.coefficients(t, eta_faces, k_ratio)
+        B = B[:-1]
+    else:
+        A = family.projected_area(t, eta_faces)
+        B = family.flux_coefficient(t[:-1], eta_faces, k_ratio)
     return np.max(courant_numbers(A[:-1], B, (t[:-1] - t[1:])[:, None]), axis=1)
 
 

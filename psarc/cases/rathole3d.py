@@ -166,8 +166,8 @@ def equal_time_faces(family, k_ratio, r_top, n_cells, n_samples=FACE_SAMPLES):
 
 def _arc_coefficients(family, t, eta_faces, k_ratio):
     """``A`` (cells) and ``B`` (faces) of the one arc ``t``."""
-    r = np.array([t])
-    return family.projected_area(r, eta_faces)[0], family.flux_coefficient(r, eta_faces, k_ratio)[0]
+    A, B = family.coefficients(np.array([t]), eta_faces, k_ratio)
+    return A[0], B[0]
 
 
 def jump_grid(family, eta_faces, k_ratio, r_o, n_arcs=None):
@@ -237,9 +237,8 @@ def jump_grid(family, eta_faces, k_ratio, r_o, n_arcs=None):
     n_below = auto - n if n_arcs is None else n_arcs - n
     below = split_integral(samples, cum, t[-1], r_end, n_steps=max(n_below, 1))
     if n_arcs is not None:
-        A = family.projected_area(below, eta_faces)
-        B = family.flux_coefficient(below[:-1], eta_faces, k_ratio)
-        nu = float(np.max(courant_numbers(A[:-1], B, (below[:-1] - below[1:])[:, None])))
+        A, B = family.coefficients(below[:-1], eta_faces, k_ratio)
+        nu = float(np.max(courant_numbers(A, B, (below[:-1] - below[1:])[:, None])))
         if n_below < 1 or nu > 1.0 + 1e-12:
             raise ValueError(
                 f"n_arcs={n_arcs} makes the explicit march unstable (the jump-following grid "
