@@ -482,11 +482,12 @@ def arc_parameters(ts, piece: InnerPiece, alpha, theta_w, s=1):
     (q0z, q0x), (dz, dx) = (float(x) for x in piece.origin), (float(x) for x in piece.direction)
     nwz, nwx = math.sin(theta_w), s * math.cos(theta_w)
     p, dp = np.empty((ts.size, 4)), np.empty((ts.size, 4))
+    t = float(ts[0]) if ts.size == 1 else ts   # one label in scalars (the same arithmetic)
     with np.errstate(all="ignore"):
         if piece.kind == LINE:
             th = piece.theta_c
             dnz, dnx = nwz - math.sin(th), nwx - s * math.cos(th)   # n(theta_w) - n(theta_c)
-            r = ts - piece.shift
+            r = t - piece.shift
             bz, bx = r * ez - q0z, r * ex - q0x
             det = np.float64(dz * dnx - dx * dnz)   # divides to inf, not ZeroDivisionError
             R = (dz * bx - dx * bz) / det
@@ -495,7 +496,7 @@ def arc_parameters(ts, piece: InnerPiece, alpha, theta_w, s=1):
             p[:, 3] = th
             dp[:, 0], dp[:, 1], dp[:, 3] = ez - R_t * nwz, ex - R_t * nwx, 0.0
         else:
-            l = piece.t_hi - ts
+            l = piece.t_hi - t
             wz, wx = piece.shift * ez, piece.shift * ex
             Dz, Dx = q0z + l * dz - wz, q0x + l * dx - wx
             Dn = Dz * nwz + Dx * nwx
@@ -586,14 +587,19 @@ class ArcCache:
             Shape ``(n, 4)`` each (new arrays).
         """
         fam = self.family
+        if flat.size == 1:   # one arc (a sequential grid's next label): no re-sorting of the cache
+            key = float(flat[0])
+            if key not in self.single:
+                i, hit = self._find(flat)
+                if hit[0]:
+                    return self.p[i], self.dp[i]
+                p, dp = arc_parameters(flat, fam.piece_of(key), fam.alpha, fam.theta_w, s=fam.s)
+                self.single[key] = (p[0], dp[0])
+            return self.single[key][0][None].copy(), self.single[key][1][None].copy()
         todo = np.unique(flat[~self._find(flat)[1]])
         if self.single:
             todo = todo[np.array([x not in self.single for x in todo.tolist()], dtype=bool)]
-        if todo.size == 1:   # one arc (a sequential grid's next label): no re-sorting of the cache
-            key = float(todo[0])
-            p, dp = arc_parameters(todo, fam.piece_of(key), fam.alpha, fam.theta_w, s=fam.s)
-            self.single[key] = (p[0], dp[0])
-        elif todo.size:
+        if todo.size:
             owner = np.full(todo.size, -1)
             for j, piece in enumerate(fam.pieces):  # later pieces take precedence (piece_of)
                 tol = 1e-12 * max(1.0, abs(piece.t_hi))
