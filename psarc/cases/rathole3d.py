@@ -16,6 +16,7 @@ import numpy as np
 
 from .. import material as mat
 from ..annular import rathole_family
+from ..annular_arcs import LINE
 from ..geometry import turning_angle
 from ..grid import (
     MIN_PIECE_STEPS,
@@ -164,10 +165,33 @@ def equal_time_faces(family, k_ratio, r_top, n_cells, n_samples=FACE_SAMPLES):
     return faces
 
 
-def _arc_coefficients(family, t, eta_faces, k_ratio):
-    """``A`` (cells) and ``B`` (faces) of the one arc ``t``."""
-    A, B = family.coefficients(np.array([t]), eta_faces, k_ratio)
-    return A[0], B[0]
+class _JumpCoefficients:
+    """``A_i`` and ``B_{i+1}`` of single arcs ``t`` (:meth:`AnnularFamily.coefficients`).
+
+    On a line piece every arc in closed form (I-3c) has ``theta_a = theta_c`` and the same
+    t-derivatives, hence the same face angles and ``b_hat``: from the second arc on only
+    ``z = z_c + R sin(theta)`` is evaluated (the same arithmetic, the same values); the first
+    (the top arc, by Newton-Raphson) is evaluated whole."""
+
+    def __init__(self, family, eta_faces, k_ratio):
+        self.args, self.shared = (family, eta_faces, k_ratio), None
+        self.line = len(family.pieces) == 1 and family.pieces[0].kind == LINE
+
+    def __call__(self, t, i, first):
+        family, eta_faces, k_ratio = self.args
+        r = np.array([t])
+        if first or not self.line:
+            A, B = family.coefficients(r, eta_faces, k_ratio)
+            return A[0, i], B[0, i + 1]
+        if self.shared is None:   # sin(theta) and b_hat at the faces, as coefficients() has them
+            p, dp, st, ct = family._trig(r, eta_faces)
+            self.shared = (st[0].tolist(),
+                           family._flux_2d(r, p, dp, st, ct, eta_faces, k_ratio)[0].tolist())
+        st, b_hat = self.shared
+        p, _ = family.arcs(r)
+        zc, R = float(p[0, 0]), float(p[0, 2])
+        z0, z1 = zc + R * st[i], zc + R * st[i + 1]
+        return 0.5 * z1 * z1 - 0.5 * z0 * z0, z1 * b_hat[i + 1]
 
 
 def jump_grid(family, eta_faces, k_ratio, r_o, n_arcs=None):
@@ -218,13 +242,14 @@ def jump_grid(family, eta_faces, k_ratio, r_o, n_arcs=None):
     r_end = float(piece.t_lo)
     # the narrowest cells of the equal-time faces vanish first towards the outlet edge
     check_normal_cells(family, eta_faces, [t[0], r_end], [r_end], [t[0]], t[0], r_end)
+    coefficients = _JumpCoefficients(family, eta_faces, k_ratio)
     for i in range(n):
-        A, B = _arc_coefficients(family, t[-1], eta_faces, k_ratio)
-        step = A[i] / -B[i + 1]
+        A, B = coefficients(t[-1], i, i == 0)
+        step = A / -B
         if not step > 0.0:
             raise ValueError(
                 f"the rat hole's characteristics must move towards the wall (B < 0) on every "
-                f"arc; got B={B[i + 1]:.3g} m on face {i + 1} of the arc t={t[-1]:.6g} m")
+                f"arc; got B={B:.3g} m on face {i + 1} of the arc t={t[-1]:.6g} m")
         t.append(t[-1] - step)
         if t[-1] <= r_end:   # no arrival: the corner characteristic leaves through the last
             t = t[:1]        # arc, the wall sees no jump; equidistributed steps from the top
