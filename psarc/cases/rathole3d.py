@@ -184,9 +184,8 @@ class _JumpCoefficients:
             A, B = family.coefficients(r, eta_faces, k_ratio)
             return A[0, i], B[0, i + 1]
         if self.shared is None:   # sin(theta) and b_hat at the faces, as coefficients() has them
-            p, dp, st, ct = family._trig(r, eta_faces)
-            self.shared = (st[0].tolist(),
-                           family._flux_2d(r, p, dp, st, ct, eta_faces, k_ratio)[0].tolist())
+            self.shared = (np.sin(family.theta(eta_faces, r))[0].tolist(),
+                           family.flux_coefficient_2d(r, eta_faces, k_ratio)[0].tolist())
         st, b_hat = self.shared
         p, _ = family.arcs(r)
         zc, R = float(p[0, 0]), float(p[0, 2])
