@@ -48,8 +48,7 @@ from .geometry import polygon_moment, segment_area_and_moment
 ANNULAR = "annular"
 
 
-def _along(r, a):
-    """Per-arc values ``a`` with a trailing axis for ``eta`` if ``r`` is an array of labels."""
+def _along(r, a):   # per-arc values with a trailing axis for eta if r is an array of labels
     return a[..., None] if np.ndim(r) else a
 
 
@@ -71,9 +70,8 @@ class AnnularFamily:
     beta_inner : float
         Contact angle at the inner surface of the state (insert), 0 at a free surface. [rad]
     s : {1, -1}
-        Orientation: +1 concave down (centre below), -1 concave up.
-
-    The solution of each label is cached on the (immutable) family.
+        Orientation: +1 concave down (centre below), -1 concave up (the arc of each label is
+        cached on the immutable family).
     """
 
     alpha: float
@@ -276,8 +274,7 @@ class AnnularFamily:
 
     def _trig(self, r, eta):   # the arcs of r, and sin, cos of theta at eta
         p, dp = self.arcs(r)
-        th = self._theta(p, eta)
-        return p, dp, np.sin(th), np.cos(th)
+        return p, dp, np.sin(th := self._theta(p, eta)), np.cos(th)
 
     def r_derivatives(self, r, eta):
         """Derivatives of the position along the march label at fixed ``eta``.
@@ -450,25 +447,28 @@ class AnnularFamily:
             Volume per radian of each cell (last axis one shorter than ``eta_faces``). [m3/rad]
         """
         ef = np.asarray(eta_faces, dtype=float)
-        zu, xu = self.points(r_hi, ef)
-        zl, xl = self.points(r_lo, ef)
+        lo, hi = np.asarray(r_lo, dtype=float), np.asarray(r_hi, dtype=float)
+        if lo.ndim == 1 and lo.size > 1 and lo.shape == hi.shape and np.array_equal(lo[:-1],
+                                                                                    hi[1:]):
+            # the steps of one grid (a lower arc is the next step's upper arc): each arc once
+            both = self._faces_and_segments(np.concatenate([hi[:1], lo]), ef)
+            (zu, xu, su), (zl, xl, sl) = [v[:-1] for v in both], [v[1:] for v in both]
+        else:
+            (zu, xu, su), (zl, xl, sl) = (self._faces_and_segments(r, ef) for r in (hi, lo))
         quad = polygon_moment([zl[..., :-1], zl[..., 1:], zu[..., 1:], zu[..., :-1]],
                                [xl[..., :-1], xl[..., 1:], xu[..., 1:], xu[..., :-1]])
-        return quad + self.s * (self._segment_moments(r_hi, ef) - self._segment_moments(r_lo, ef))
+        return quad + self.s * (su - sl)
 
-    def _segment_moments(self, r, ef):
-        p, _ = self.arcs(r)
-        th = self._theta(p, ef)
+    def _faces_and_segments(self, r, ef):   # face points z, x and the segments' first moments
+        th = self._theta(self.arcs(r)[0], ef)
         z, x = self.points(r, ef)
-        dz, dx = np.diff(z, axis=-1), np.diff(x, axis=-1)
-        chord = np.hypot(dz, dx)
+        chord = np.hypot(np.diff(z, axis=-1), np.diff(x, axis=-1))
         dth = np.diff(th, axis=-1)
         th_mid = 0.5 * (th[..., 1:] + th[..., :-1])
-        shape = dth.shape
         _, mom = segment_area_and_moment((chord * chord).ravel(), dth.ravel(),
                                          (0.5 * (z[..., 1:] + z[..., :-1])).ravel(),
                                          np.sin(th_mid).ravel(), chord.ravel())
-        return mom.reshape(shape)
+        return z, x, mom.reshape(dth.shape)
 
     def slice_volume(self, r_lo, r_hi):
         """Volume per radian between two arcs, as one region.
