@@ -76,3 +76,22 @@ def test_closed_form_arcs_refuse_as_newton_raphson():
         for solve in (arc_parameters, solve_arcs):
             with pytest.raises(ValueError, match=match):
                 solve(ts, piece, fam.alpha, fam.theta_w)
+
+
+@pytest.mark.parametrize("case,kw", [
+    ("insert3d", dict()),
+    ("rathole3d", dict(cohesion_Pa=2000.0, rathole_half_angle_deg=5.0)),
+])
+def test_grid_evaluations_equal_the_arc_by_arc_ones(case, kw):
+    # The coefficients of a whole grid (one evaluation of the angles; each arc's segments once in
+    # the cell volumes of consecutive steps) are those of the arcs one at a time, to the bit.
+    sc = psarc.build_scene(case, n_cells=8, **kw)
+    fam, r, ef, k = sc.family, sc.r, sc.eta_faces, sc.k_ratio
+    A, B = fam.coefficients(r, ef, k)
+    np.testing.assert_array_equal(A, fam.projected_area(r, ef))
+    np.testing.assert_array_equal(B, fam.flux_coefficient(r, ef, k))
+    W = fam.cell_volume(r[1:], r[:-1], ef)
+    for i in (0, 1, r.size // 2, r.size - 2):
+        np.testing.assert_array_equal(W[i], fam.cell_volume(float(r[i + 1]), float(r[i]), ef))
+        np.testing.assert_array_equal(A[i], fam.coefficients(float(r[i]), ef, k)[0])
+    assert W.min() > 0.0
