@@ -451,15 +451,15 @@ class AnnularFamily:
         if lo.ndim == 1 and lo.size > 1 and lo.shape == hi.shape and np.array_equal(lo[:-1],
                                                                                     hi[1:]):
             # the steps of one grid (a lower arc is the next step's upper arc): each arc once
-            both = self._faces_and_segments(np.concatenate([hi[:1], lo]), ef)
+            both = self._segment_moments(np.concatenate([hi[:1], lo]), ef, True)
             (zu, xu, su), (zl, xl, sl) = [v[:-1] for v in both], [v[1:] for v in both]
         else:
-            (zu, xu, su), (zl, xl, sl) = (self._faces_and_segments(r, ef) for r in (hi, lo))
+            (zu, xu, su), (zl, xl, sl) = (self._segment_moments(r, ef, True) for r in (hi, lo))
         quad = polygon_moment([zl[..., :-1], zl[..., 1:], zu[..., 1:], zu[..., :-1]],
                                [xl[..., :-1], xl[..., 1:], xu[..., 1:], xu[..., :-1]])
         return quad + self.s * (su - sl)
 
-    def _faces_and_segments(self, r, ef):   # face points z, x and the segments' first moments
+    def _segment_moments(self, r, ef, faces=False):   # first moments (and face points z, x)
         th = self._theta(self.arcs(r)[0], ef)
         z, x = self.points(r, ef)
         chord = np.hypot(np.diff(z, axis=-1), np.diff(x, axis=-1))
@@ -468,7 +468,8 @@ class AnnularFamily:
         _, mom = segment_area_and_moment((chord * chord).ravel(), dth.ravel(),
                                          (0.5 * (z[..., 1:] + z[..., :-1])).ravel(),
                                          np.sin(th_mid).ravel(), chord.ravel())
-        return z, x, mom.reshape(dth.shape)
+        mom = mom.reshape(dth.shape)
+        return (z, x, mom) if faces else mom
 
     def slice_volume(self, r_lo, r_hi):
         """Volume per radian between two arcs, as one region.
