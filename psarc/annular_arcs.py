@@ -233,6 +233,25 @@ def _residual_terms(u, r, t, piece: InnerPiece):
     return m
 
 
+def _singular(t, piece: InnerPiece) -> ValueError:
+    """The refusal of the arc ``t`` whose contact conditions are singular."""
+    return ValueError(f"no arc with label t={t:.6g} m on the {piece.name}: the contact "
+                      "conditions are singular (arc tangent to the surface or degenerate)")
+
+
+def _check_annulus(ts, piece: InnerPiece, R, th_a, theta_w):
+    """Refuse the first arc of the labels ``ts`` with ``R <= 0`` or a turning angle
+    ``theta_w - theta_a`` below ``MIN_TURN``."""
+    invalid = ~((R > 0.0) & (theta_w - th_a >= MIN_TURN))
+    if np.any(invalid):
+        i = int(np.argmax(invalid))
+        raise ValueError(
+            f"no annulus arc with label t={ts[i]:.6g} m on the {piece.name}: radius "
+            f"{R[i]:.4g} m, turning angle {math.degrees(theta_w - th_a[i]):.4g} deg "
+            f"(needs R > 0 and a turning angle of at least {math.degrees(MIN_TURN):.3g} deg)"
+        )
+
+
 def solve_arc(t, piece: InnerPiece, alpha, theta_w, guess=None, s=1):
     """Newton-Raphson solution of the contact conditions of the arc with march label ``t``.
 
@@ -287,10 +306,7 @@ def solve_arc(t, piece: InnerPiece, alpha, theta_w, guess=None, s=1):
     for it in range(1, NEWTON_MAXITER + 1):  # noqa: B007 (the count is returned)
         F, Jm, _ = _residual_and_jacobian(u, t, piece, alpha, theta_w, s)
         if not np.all(np.isfinite(Jm)) or abs(np.linalg.det(Jm)) < 1e-14 * max(1.0, abs(u[1])):
-            raise ValueError(
-                f"no arc with label t={t:.6g} m on the {piece.name}: the contact conditions "
-                "are singular (arc tangent to the surface or degenerate)"
-            )
+            raise _singular(t, piece)
         du = np.linalg.solve(Jm, -F)
         du[2] = min(max(du[2], -0.5), 0.5)  # damp the angle step: stay on the branch near the guess
         u = u + du
@@ -304,13 +320,7 @@ def solve_arc(t, piece: InnerPiece, alpha, theta_w, guess=None, s=1):
         )
     _, Jm, F_t = _residual_and_jacobian(u, t, piece, alpha, theta_w, s)
     du_dt = np.linalg.solve(Jm, -F_t)
-    l, R, th = u
-    if not (R > 0.0 and theta_w - th >= MIN_TURN):
-        raise ValueError(
-            f"no annulus arc with label t={t:.6g} m on the {piece.name}: radius "
-            f"{R:.4g} m, turning angle {math.degrees(theta_w - th):.4g} deg (needs R > 0 and "
-            f"a turning angle of at least {math.degrees(MIN_TURN):.3g} deg)"
-        )
+    _check_annulus(np.array([t]), piece, u[1:2], u[2:3], theta_w)
     return u, du_dt, it
 
 
@@ -401,9 +411,7 @@ def solve_arcs(ts, piece: InnerPiece, alpha, theta_w, s=1):
             np.abs(det) < 1e-14 * np.maximum(1.0, np.abs(u[idx, 1]))
         )
         if np.any(bad):
-            t_bad = ts[idx[np.argmax(bad)]]
-            raise ValueError(f"no arc with label t={t_bad:.6g} m on the {piece.name}: the contact "
-                             "conditions are singular (arc tangent to the surface or degenerate)")
+            raise _singular(ts[idx[np.argmax(bad)]], piece)
         step = np.linalg.solve(Jm, -F[..., None])[..., 0]
         step[:, 2] = np.clip(step[:, 2], -0.5, 0.5)
         u[idx] += step
@@ -420,14 +428,7 @@ def solve_arcs(ts, piece: InnerPiece, alpha, theta_w, s=1):
     r_act, t_act = r, ts
     _, Jm, F_t = system(u)
     du_dt = np.linalg.solve(Jm, -F_t[..., None])[..., 0]
-    invalid = ~((u[:, 1] > 0.0) & (theta_w - u[:, 2] >= MIN_TURN))
-    if np.any(invalid):
-        i = int(np.argmax(invalid))
-        raise ValueError(
-            f"no annulus arc with label t={ts[i]:.6g} m on the {piece.name}: radius "
-            f"{u[i, 1]:.4g} m, turning angle {math.degrees(theta_w - u[i, 2]):.4g} deg "
-            f"(needs R > 0 and a turning angle of at least {math.degrees(MIN_TURN):.3g} deg)"
-        )
+    _check_annulus(ts, piece, u[:, 1], u[:, 2], theta_w)
     return u, du_dt
 
 
@@ -513,17 +514,8 @@ def arc_parameters(ts, piece: InnerPiece, alpha, theta_w, s=1):
         bad = ~(np.all(np.isfinite(p), axis=1) & np.all(np.isfinite(dp), axis=1)
                 & (np.abs(det) >= 1e-14 * np.maximum(1.0, np.abs(R))))
     if np.any(bad):
-        raise ValueError(f"no arc with label t={ts[np.argmax(bad)]:.6g} m on the {piece.name}: "
-                         "the contact conditions are singular (arc tangent to the surface or "
-                         "degenerate)")
-    invalid = ~((p[:, 2] > 0.0) & (theta_w - p[:, 3] >= MIN_TURN))
-    if np.any(invalid):
-        i = int(np.argmax(invalid))
-        raise ValueError(
-            f"no annulus arc with label t={ts[i]:.6g} m on the {piece.name}: radius "
-            f"{p[i, 2]:.4g} m, turning angle {math.degrees(theta_w - p[i, 3]):.4g} deg "
-            f"(needs R > 0 and a turning angle of at least {math.degrees(MIN_TURN):.3g} deg)"
-        )
+        raise _singular(ts[np.argmax(bad)], piece)
+    _check_annulus(ts, piece, p[:, 2], p[:, 3], theta_w)
     return p, dp
 
 
