@@ -382,10 +382,15 @@ def section(res: dict, args) -> str:
         "stress, each one matrix product of the node values "
         "(`psarc.solvers.spectral.horizontal_balance_operators`), the utilisation, and the "
         "tables' columns, whose fresh pages the allocator maps on every solve (the page faults "
-        "above). The annular cases (insert3d, rathole3d) trace their characteristics with an "
-        "adaptive integrator whose every step evaluates the rates of all nodes at once: the "
-        "number of steps, not of nodes, sets that time; it and the scene's grid (the arcs of "
-        "every label, solved by Newton-Raphson) are most of what is left.")
+        "above). The annular cases (insert3d, rathole3d) trace their characteristics "
+        "(psarc/solvers/tracing.py: DOP853 with a step size of each characteristic's own) "
+        "from every node of the regions' interpolants (wall, inner end, the field's tensor "
+        "grid): " + "; ".join(
+            f"{case} {100 * p['trace'] / p['total']:.0f} % of its whole Result in the tracing "
+            f"and {100 * p['scene'] / p['total']:.0f} % in the scene"
+            for case, p in ((c, t["parts"][c]) for c in FULL_CASES if t["parts"][c]["trace"] > 0))
+        + " (the separate repeats above); the rest is the field's interpolation at the cells, "
+        "its hoop stress and utilisation, the insert's forces, and the tables.")
     add("")
     add(END)
     return "\n".join(L) + "\n"
