@@ -13,6 +13,10 @@ import pandas as pd
 #: in-plane pair the ratio is ``J`` exactly, so the utilisation there is 1 to rounding.
 MC_TOLERANCE = 1e-9
 
+#: Field points per block of the utilisation: it is element-wise, so it is computed by blocks
+#: whose temporaries stay in the cache (the same values as in one pass).
+POINTS_PER_BLOCK = 8192
+
 #: The ``meta`` entries :func:`admissibility` may report.
 META_KEYS = ("mc_utilisation_warning", "mc_utilisation_max", "mc_utilisation_max_z_m",
              "mc_utilisation_max_x_m", "mc_utilisation_share_above_1",
@@ -132,8 +136,11 @@ def admissibility(field: pd.DataFrame, T: float, J: float) -> tuple[np.ndarray, 
     """
     if not (J >= 1.0 and math.isfinite(J)):
         mc_utilisation(1.0, 1.0, 1.0, J)   # raises the ValueError naming J
-    u = _utilisation(*(field[c].to_numpy() + T for c in ("sigma_R_Pa", "sigma_theta_Pa",
-                                                           "sigma_phi_Pa")), J)
+    stresses = [field[c].to_numpy() for c in ("sigma_R_Pa", "sigma_theta_Pa", "sigma_phi_Pa")]
+    u = np.empty(len(field))
+    for i in range(0, u.size, POINTS_PER_BLOCK):   # element-wise: by blocks, in the cache
+        block = slice(i, i + POINTS_PER_BLOCK)
+        u[block] = _utilisation(*(s[block] + T for s in stresses), J)
     known = ~np.isnan(u)
     meta: dict = {"mc_utilisation_warning": ""}
     if not known.any():

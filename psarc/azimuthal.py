@@ -181,11 +181,18 @@ def horizontal_residual_spectral(scene, eta, n_modes: int | None = None, nodes=N
     return out
 
 
-def _applied(nodes, ops, name):
-    """``nodes @ ops[name]`` plus its rank-one forcing ``g f^T``, in one array. [Pa or Pa]"""
-    out = nodes @ ops[name]
+#: Rows per block of an element-wise update of a field-sized array (a few tens of kB: the
+#: temporaries stay in the cache and no field-sized temporary is made).
+ROWS_PER_BLOCK = 256
+
+
+def _applied(nodes, ops, name, out=None):
+    """``nodes @ ops[name]`` plus its rank-one forcing ``g f^T``, in one array (``out`` if
+    given), the forcing added by blocks of rows. [Pa or Pa]"""
+    out = np.matmul(nodes, ops[name], out=out)
     g, f = ops[f"{name}_forcing"]
-    out += np.multiply.outer(g, f)
+    for i in range(0, out.shape[0], ROWS_PER_BLOCK):
+        out[i:i + ROWS_PER_BLOCK] += np.multiply.outer(g[i:i + ROWS_PER_BLOCK], f)
     return out
 
 
@@ -231,7 +238,7 @@ def spectral_derivatives(family: CentredFamily, k_ratio: float, gamma: float, r,
             interpolate_parity(d_deta, m, eta, -1))
 
 
-def sigma_phi_spectral(scene, eta, n_modes: int | None = None, nodes=None):
+def sigma_phi_spectral(scene, eta, n_modes: int | None = None, nodes=None, out=None):
     """Effective hoop stress on every arc of a scene at ``eta``, from the spectral solution. [Pa]
 
     ``nodes`` may pass node values already computed with ``n_modes`` modes (e.g. a
@@ -247,17 +254,19 @@ def sigma_phi_spectral(scene, eta, n_modes: int | None = None, nodes=None):
         Modes of the spectral solution (default 24). [-]
     nodes : ndarray, optional
         Node values computed with ``n_modes`` modes. [Pa]
+    out : ndarray, shape (n_arcs + 1, len(eta)), optional
+        C-contiguous array to write the result into. [Pa]
 
     Returns
     -------
     ndarray, shape (n_arcs + 1, len(eta))
-        Effective hoop stress. [Pa]
+        Effective hoop stress (``out`` if given). [Pa]
     """
     m = DEFAULT_MODES + max(4, DEFAULT_MODES // 2) if n_modes is None else int(n_modes)
     nodes = solve_nodes(scene, m) if nodes is None else nodes
     ops = horizontal_balance_operators(scene.family, scene.k_ratio, scene.gamma, scene.r,
                                        nodes.shape[1], eta)
-    return _applied(nodes, ops, "hoop")
+    return _applied(nodes, ops, "hoop", out)
 
 
 def sigma_phi_finite_difference(scene, eta, sigma):

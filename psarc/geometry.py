@@ -348,7 +348,7 @@ class CentredFamily:
         r = np.asarray(r, dtype=float)
         return r.copy() if self.kind == SILO else r * math.cos(self.alpha)
 
-    def points(self, r, eta):
+    def points(self, r, eta, out=None):
         r"""Cartesian position ``(z, x)`` of the point ``eta`` of arc ``r``.
 
         .. math:: z = L\,q(\eta), \qquad x = x_w + s L\,c(\eta)
@@ -363,13 +363,16 @@ class CentredFamily:
         eta : float or array_like
             Normalised position along the arc, :math:`\eta = \theta/\theta_w` in [0, 1]:
             0 on the axis, 1 at the wall. [-]
+        out : tuple of two ndarray, optional
+            Arrays of the shape of the result to write ``z`` and ``x`` into (the same values,
+            without new arrays). [m]
 
         Returns
         -------
         z, x : numpy.ndarray
             Horizontal distance from the axis and height above the base (silo) or apex
             (hopper), shape ``(n, k)`` for ``r`` of shape ``(n,)`` and ``eta`` of shape
-            ``(k,)``, the shape of ``eta`` for a scalar ``r``. [m]
+            ``(k,)``, the shape of ``eta`` for a scalar ``r`` (``out`` if given). [m]
 
         Examples
         --------
@@ -380,8 +383,14 @@ class CentredFamily:
         """
         r = np.asarray(r, dtype=float)[..., None] if np.ndim(r) else float(r)
         L = self.scale(r)
-        z = L * _sin_ratio(eta, self.theta_w)
-        x = self.wall_height(r) + self.s * L * _cos_ratio(eta, self.theta_w)
+        if out is None:
+            z = L * _sin_ratio(eta, self.theta_w)
+            x = self.wall_height(r) + self.s * L * _cos_ratio(eta, self.theta_w)
+            return z, x
+        z, x = out
+        np.multiply(L, _sin_ratio(eta, self.theta_w), out=z)
+        np.multiply(self.s * L, _cos_ratio(eta, self.theta_w), out=x)
+        np.add(self.wall_height(r), x, out=x)
         return z, x
 
     def theta(self, eta):

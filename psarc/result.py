@@ -216,6 +216,32 @@ def wall_table(scene: Scene, sigma_wall_eff, sigma_axis_eff, force_half) -> pd.D
     })
 
 
+class _Block:
+    """The float columns of a table of ``n_rows * n`` rows as the rows of one new block, filled
+    in place (``cols[name]`` is the column seen as ``(n_rows, n)``): one allocation and no
+    copy of the whole table; :meth:`frame` makes the block the table's own."""
+
+    def __init__(self, names, n_rows: int, n: int):
+        self.names, self.shape = list(names), (n_rows, n)
+        self.block = np.empty((len(self.names), n_rows * n))
+        self.views = {k: row.reshape(n_rows, n)
+                      for k, row in zip(self.names, self.block, strict=True)}
+
+    def __getitem__(self, name):
+        return self.views[name]
+
+    def frame(self, ints: dict) -> pd.DataFrame:
+        """The table: the integer columns ``ints`` (each broadcast to ``(n_rows, n)``) first,
+        then the float columns in the order of ``names``."""
+        frame = pd.DataFrame(self.block.T, columns=self.names, copy=False)
+        for i, (name, value) in enumerate(ints.items()):
+            value = np.asarray(value)
+            col = np.empty(self.shape, dtype=value.dtype)
+            col[...] = value
+            frame.insert(i, name, col.reshape(-1))
+        return frame
+
+
 def field_table(scene: Scene, eta, sigma_eff, extra=None) -> pd.DataFrame:
     """Field table on the points ``eta`` (one per column of ``sigma_eff``) of every arc.
 
@@ -227,9 +253,10 @@ def field_table(scene: Scene, eta, sigma_eff, extra=None) -> pd.DataFrame:
         The points across each arc, one per column of ``sigma_eff``. [-]
     sigma_eff : ndarray, shape (n_arcs + 1, len(eta))
         Effective radial stress. [Pa]
-    extra : dict of str -> ndarray, optional
-        Further columns (e.g. ``sigma_phi_Pa``), each of the shape of ``sigma_eff``, added
-        after the others.
+    extra : dict of str -> ndarray or callable, optional
+        Further columns (e.g. ``sigma_phi_Pa``) added after the others: each an array of the
+        shape of ``sigma_eff``, or a function ``fill(out)`` that writes the column into
+        ``out`` (an array of that shape), so that it is computed in the table's memory.
 
     Returns
     -------
@@ -239,27 +266,23 @@ def field_table(scene: Scene, eta, sigma_eff, extra=None) -> pd.DataFrame:
     fam = scene.family
     r = scene.r
     n_rows, n = sigma_eff.shape
-    z, x = fam.points(r, eta)
-    flat = np.ravel(sigma_eff)
-    sigma_theta = np.multiply(flat, scene.k_ratio)
-    sigma_theta -= scene.T
-    return _frame({
-        "arc": np.repeat(np.arange(n_rows), n),
-        "cell": _tiled(np.arange(n), n_rows),
-        "r_m": np.repeat(r, n),
-        "eta": _tiled(np.asarray(eta, dtype=float), n_rows),
-        "theta_rad": _tiled(fam.theta(eta), n_rows),
-        "z_m": z.ravel(),
-        "x_m": x.ravel(),
-        "sigma_R_Pa": flat - scene.T,
-        "sigma_theta_Pa": sigma_theta,
-        **{k: np.ravel(v) for k, v in (extra or {}).items()},
-    })
-
-
-def _tiled(row, n_rows: int):
-    """``np.tile(row, n_rows)`` in one new array."""
-    return np.broadcast_to(row, (n_rows, row.size)).reshape(-1)
+    eta = np.asarray(eta, dtype=float)
+    extra = extra or {}
+    cols = _Block(["r_m", "eta", "theta_rad", "z_m", "x_m", "sigma_R_Pa", "sigma_theta_Pa",
+                   *extra], n_rows, n)
+    cols["r_m"][...] = r[:, None]
+    cols["eta"][...] = eta
+    cols["theta_rad"][...] = fam.theta(eta)
+    fam.points(r, eta, out=(cols["z_m"], cols["x_m"]))
+    np.subtract(sigma_eff, scene.T, out=cols["sigma_R_Pa"])
+    np.subtract(np.multiply(sigma_eff, scene.k_ratio, out=cols["sigma_theta_Pa"]), scene.T,
+                out=cols["sigma_theta_Pa"])
+    for name, value in extra.items():
+        if callable(value):
+            value(cols[name])
+        else:
+            cols[name][...] = value
+    return cols.frame({"arc": np.arange(n_rows)[:, None], "cell": np.arange(n)})
 
 
 def slices_table(scene: Scene, force_half, W, dr, wall_flux, arc0: int = 0) -> pd.DataFrame:

@@ -222,10 +222,13 @@ def solve_accurate_result(scene: Scene, n_modes: int | None = None) -> Result:
         **apex_meta(scene),
     }
 
+    def sigma_phi(out):  # the real hoop stress, computed in the table's column
+        sigma_phi_spectral(scene, scene.eta_centres, sol["n_modes"], nodes=sol["nodes"], out=out)
+        out -= scene.T
+
     def make_field():  # on first access of Result.field (psarc.result.Lazy)
         if scene.family.axisymmetric:  # hoop stress, horizontal balance (docs/theory-3d.md 1)
-            extra = {"sigma_phi_Pa": sigma_phi_spectral(scene, scene.eta_centres, sol["n_modes"],
-                                                        nodes=sol["nodes"]) - scene.T}
+            extra = {"sigma_phi_Pa": sigma_phi}
         else:  # the plane-strain model's horizontal-balance residual (docs/theory-3d.md 1.7a)
             extra = {"horizontal_residual_Pa_m": horizontal_residual_spectral(
                 scene, scene.eta_centres, sol["n_modes"], nodes=sol["nodes"])}
