@@ -301,7 +301,7 @@ def sigma_phi_finite_difference(scene, eta, sigma):
 
 
 # ---- closures --------------------------------------------------------------------------------
-def hoop_stress_equilibrium(scene, sigma_eff):
+def hoop_stress_equilibrium(scene, sigma_eff, geometry=None, out=None):
     r"""Hoop stress from the horizontal (radial) balance, at every cell centre. [Pa, real]
 
     .. math:: \sigma_\phi = \sigma_{zz} + z\left(\partial_z\sigma_{zz} +
@@ -311,6 +311,8 @@ def hoop_stress_equilibrium(scene, sigma_eff):
     derivatives in the (label, eta) grid by second-order finite differences (also at the
     ends) and the chain rule. It is the equilibrium value the march does not use (the march is
     the vertical balance): a post-processed estimate, first-order accurate like the field.
+    Computed by blocks of arcs (each with its neighbours for the differences: the same values
+    as in one pass, without field-sized temporaries).
 
     Parameters
     ----------
@@ -318,22 +320,83 @@ def hoop_stress_equilibrium(scene, sigma_eff):
         An annular scene (insert, rat hole).
     sigma_eff : ndarray, shape (n_arcs + 1, n_cells)
         Effective radial stress at the cell centres. [Pa]
+    geometry : tuple of ndarray, optional
+        ``(theta, z, x)`` at the cell centres (``scene.family.theta`` and ``.points``), if
+        already computed. [rad], [m], [m]
+    out : ndarray, shape (n_arcs + 1, n_cells), optional
+        Array to write the result into. [Pa]
 
     Returns
     -------
     ndarray, shape (n_arcs + 1, n_cells)
-        The real hoop stress. [Pa]
+        The real hoop stress (``out`` if given). [Pa]
     """
-    fam = scene.family
-    t, eta = scene.r, scene.eta_centres
-    th = fam.theta(eta, t)
-    sR = sigma_eff
-    sT = scene.k_ratio * sigma_eff
+    return _hoop(scene, scene.eta_centres, sigma_eff, geometry, out)
+
+
+def inner_hoop_stress(scene, sigma_eff):
+    """The hoop stress of the innermost cells, ``hoop_stress_equilibrium(scene,
+    sigma_eff)[:, 0]``, from the three innermost cells (the differences of the first). [Pa]
+
+    Parameters
+    ----------
+    scene : psarc.scene.Scene
+        An annular scene with at least three cells per arc.
+    sigma_eff : ndarray, shape (n_arcs + 1, n_cells)
+        Effective radial stress at the cell centres. [Pa]
+
+    Returns
+    -------
+    ndarray, shape (n_arcs + 1,)
+        The real hoop stress of the innermost cells. [Pa]
+    """
+    return _hoop(scene, scene.eta_centres[:3], sigma_eff[:, :3], None, None)[:, 0]
+
+
+def _hoop(scene, eta, sigma_eff, geometry, out):
+    """:func:`hoop_stress_equilibrium` at the cells ``eta`` (the columns of ``sigma_eff``)."""
+    fam, t = scene.family, scene.r
+    th, z, x = (fam.theta(eta, t), *fam.points(t, eta)) if geometry is None else geometry
+    out = np.empty(sigma_eff.shape) if out is None else out
+    for i0, i1, lo, hi in _row_blocks(t):
+        rows = slice(lo, hi)
+        hoop = _hoop_rows(fam.s, scene.k_ratio, t[rows], eta, sigma_eff[rows], th[rows],
+                          z[rows], x[rows])
+        np.subtract(hoop[i0 - lo:i1 - lo], scene.T, out=out[i0:i1])
+    return out
+
+
+def _row_blocks(t):
+    """``(i0, i1, lo, hi)``: blocks ``i0:i1`` of the arcs ``t``, each with the rows ``lo:hi``
+    its differences need (:func:`numpy.gradient`, second order at the ends), so that a
+    block's derivatives are those of one pass over all rows. One block where a block's
+    spacing would be uniform and the whole one not (``numpy.gradient`` then takes its other
+    formula)."""
+    n_rows = t.size
+    steps = np.diff(t)
+    uniform = steps.size == 0 or bool(np.all(steps == steps[0]))
+    blocks = []
+    for i0 in range(0, n_rows, ROWS_PER_BLOCK):
+        i1 = min(i0 + ROWS_PER_BLOCK, n_rows)
+        lo, hi = max(i0 - 1, 0), min(i1 + 1, n_rows)   # the neighbours of the differences
+        if hi - lo < 3:                                  # the three rows of an end's stencil
+            lo = max(hi - 3, 0)
+            hi = min(lo + 3, n_rows)
+        own = steps[lo:hi - 1]
+        if own.size and bool(np.all(own == own[0])) != uniform:
+            return [(0, n_rows, 0, n_rows)]
+        blocks.append((i0, i1, lo, hi))
+    return blocks
+
+
+def _hoop_rows(s, k, t, eta, sR, th, z, x):
+    """The effective hoop stress of :func:`hoop_stress_equilibrium` on consecutive arcs ``t``
+    (the first and last rows are ends of the differences). [Pa]"""
+    sT = k * sR
     st, ct = np.sin(th), np.cos(th)
     # n = (sin th, s cos th) carries sigma_R, tangent (cos th, -s sin th) carries sigma_theta.
     s_zz = sR * st * st + sT * ct * ct
-    s_zx = fam.s * (sR - sT) * st * ct
-    z, x = fam.points(t, eta)
+    s_zx = s * (sR - sT) * st * ct
     z_t, x_t = np.gradient(z, t, axis=0, edge_order=2), np.gradient(x, t, axis=0, edge_order=2)
     z_e, x_e = np.gradient(z, eta, axis=1, edge_order=2), np.gradient(x, eta, axis=1, edge_order=2)
     jac = z_t * x_e - z_e * x_t
@@ -354,7 +417,7 @@ def hoop_stress_equilibrium(scene, sigma_eff):
         )
         return (-f_t * z_e + f_e * z_t) / jac
 
-    return s_zz + z * (d_dz(s_zz) + d_dx(s_zx)) - scene.T
+    return s_zz + z * (d_dz(s_zz) + d_dx(s_zx))
 
 
 def haar_von_karman(sigma_R_eff, sigma_theta_eff, state: str):

@@ -174,13 +174,6 @@ for _name in LAZY_TABLES:
 del _name
 
 
-def _frame(columns: dict) -> pd.DataFrame:
-    """A DataFrame that keeps the given arrays as its columns, without stacking them into one
-    block (a copy of the whole table, and its fresh pages, at tens of thousands of rows).
-    Every array must be new, owned by the table alone."""
-    return pd.DataFrame(columns, copy=False)
-
-
 def wall_table(scene: Scene, sigma_wall_eff, sigma_axis_eff, force_half) -> pd.DataFrame:
     """Wall table from effective radial stresses at the wall and on the axis, per arc.
 
@@ -381,25 +374,22 @@ def annular_field_table(scene: Scene, sigma_eff) -> pd.DataFrame:
     """
     fam, t, eta = scene.family, scene.r, scene.eta_centres
     n_rows, n = sigma_eff.shape
-    z, x = fam.points(t, eta)
-    hoop = (
-        hoop_stress_equilibrium(scene, sigma_eff)
-        if n_rows >= 3 and n >= 3
-        else np.full((n_rows, n), np.nan)
-    )
-    return _frame({
-        "arc": np.repeat(np.arange(n_rows), n),
-        "cell": np.tile(np.arange(n), n_rows),
-        "r_m": np.repeat(fam.wall_label(t), n),
-        "t_m": np.repeat(t, n),
-        "eta": np.tile(eta, n_rows),
-        "theta_rad": fam.theta(eta, t).ravel(),
-        "z_m": z.ravel(),
-        "x_m": x.ravel(),
-        "sigma_R_Pa": sigma_eff.ravel() - scene.T,
-        "sigma_theta_Pa": scene.k_ratio * sigma_eff.ravel() - scene.T,
-        "sigma_phi_Pa": hoop.ravel(),
-    })
+    cols = _Block(["r_m", "t_m", "eta", "theta_rad", "z_m", "x_m", "sigma_R_Pa",
+                   "sigma_theta_Pa", "sigma_phi_Pa"], n_rows, n)
+    cols["r_m"][...] = fam.wall_label(t)[:, None]
+    cols["t_m"][...] = t[:, None]
+    cols["eta"][...] = eta
+    geometry = (cols["theta_rad"], cols["z_m"], cols["x_m"])
+    geometry[0][...] = fam.theta(eta, t)
+    geometry[1][...], geometry[2][...] = fam.points(t, eta)
+    np.subtract(sigma_eff, scene.T, out=cols["sigma_R_Pa"])
+    np.subtract(np.multiply(sigma_eff, scene.k_ratio, out=cols["sigma_theta_Pa"]), scene.T,
+                out=cols["sigma_theta_Pa"])
+    if n_rows >= 3 and n >= 3:
+        hoop_stress_equilibrium(scene, sigma_eff, geometry, out=cols["sigma_phi_Pa"])
+    else:
+        cols["sigma_phi_Pa"][...] = np.nan
+    return cols.frame({"arc": np.arange(n_rows)[:, None], "cell": np.arange(n)})
 
 
 def with_admissibility(result):
