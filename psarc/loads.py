@@ -125,7 +125,16 @@ def _insert_line(scene):
     return np.asarray(ins.origin), d, math.atan2(d[0], -d[1])
 
 
-def insert_surface(scene, t, sigma_R_eff) -> dict:
+def _contacts(scene, t) -> dict:
+    """Contact points of the arcs ``t`` on the insert: ``l_m``, ``z_m``, ``x_m``, ``psi_rad``
+    of :func:`insert_surface` and the insert's half-angle ``a_i``. [m], [rad]"""
+    q_a, d, a_i = _insert_line(scene)
+    zq, xq, theta_a = _inner_ends(scene.family, t)
+    return {"l_m": (zq - q_a[0]) * d[0] + (xq - q_a[1]) * d[1], "z_m": zq, "x_m": xq,
+            "psi_rad": -theta_a - a_i, "a_i": a_i}
+
+
+def insert_surface(scene, t, sigma_R_eff, contacts=None) -> dict:
     r"""Contact point and surface loads of the arcs ``t`` on the insert. [m], [Pa]
 
     .. math::
@@ -143,6 +152,8 @@ def insert_surface(scene, t, sigma_R_eff) -> dict:
         March labels of arcs whose inner end lies on the insert (apex zone, insert piece). [m]
     sigma_R_eff : array_like
         Effective radial stress at the insert, per label. [Pa]
+    contacts : dict, optional
+        The contact points of the labels ``t``, if already computed (:func:`_contacts`).
 
     Returns
     -------
@@ -150,13 +161,12 @@ def insert_surface(scene, t, sigma_R_eff) -> dict:
         ``l_m`` (slant distance from the insert apex), ``z_m``, ``x_m``, ``psi_rad``,
         ``sigma_n_Pa``, ``tau_Pa``, ``p_v_Pa`` (downward), ``p_h_Pa`` (inward).
     """
-    q_a, d, a_i = _insert_line(scene)
-    zq, xq, theta_a = _inner_ends(scene.family, t)
-    psi = -theta_a - a_i
+    c = _contacts(scene, t) if contacts is None else contacts
+    a_i = c["a_i"]
     sr = np.asarray(sigma_R_eff, dtype=float)
-    sig_n, tau = insert_stresses(sr, scene.k_ratio * sr, psi, scene.T)
-    return {"l_m": (zq - q_a[0]) * d[0] + (xq - q_a[1]) * d[1], "z_m": zq, "x_m": xq,
-            "psi_rad": psi, "sigma_n_Pa": sig_n, "tau_Pa": tau,
+    sig_n, tau = insert_stresses(sr, scene.k_ratio * sr, c["psi_rad"], scene.T)
+    return {"l_m": c["l_m"], "z_m": c["z_m"], "x_m": c["x_m"],
+            "psi_rad": c["psi_rad"], "sigma_n_Pa": sig_n, "tau_Pa": tau,
             "p_v_Pa": sig_n * math.sin(a_i) + tau * math.cos(a_i),
             "p_h_Pa": sig_n * math.cos(a_i) - tau * math.sin(a_i)}
 
@@ -166,6 +176,18 @@ def insert_surface(scene, t, sigma_R_eff) -> dict:
 #: points) integrate it to rounding.
 FORCE_GAUSS_POINTS = 12
 FORCE_MIN_SUBINTERVALS = 8
+
+
+#: Points per block of the interpolation at the quadrature points (a power of two: the blocks
+#: of the matrix products divide it, so the values are those of one product).
+POINTS_PER_BLOCK = 512
+
+
+def _interpolated(values, x, w, x_out):
+    """:func:`psarc.solvers.chebyshev.barycentric` of ``values`` at ``x_out``, by blocks of
+    points (its matrices stay in the cache)."""
+    return np.concatenate([barycentric(values, x, w, x_out[i:i + POINTS_PER_BLOCK])
+                           for i in range(0, x_out.size, POINTS_PER_BLOCK)])
 
 
 def insert_forces_accurate(scene, inner_regions) -> dict:
@@ -205,26 +227,31 @@ def insert_forces_accurate(scene, inner_regions) -> dict:
             if fam.pieces[item[0].j].name in ("apex zone", "insert")]
     arcs = scene.r[np.nonzero(_insert_rows(scene))[0]]
     xg, wg = np.polynomial.legendre.leggauss(FORCE_GAUSS_POINTS)
+    quadrature = []   # per region: its points, their contacts and weights (both levels' own)
+    for reg, _, _ in regs:
+        piece = fam.pieces[reg.j]
+        l_ends = _contacts(scene, [piece.t_lo, piece.t_hi])["l_m"]
+        dl_dt = abs(l_ends[1] - l_ends[0]) / (piece.t_hi - piece.t_lo)
+        inside = arcs[(arcs > reg.lo) & (arcs < reg.hi)]
+        cuts = np.unique(np.concatenate([
+            np.linspace(float(reg.var(reg.lo)), float(reg.var(reg.hi)),
+                        FORCE_MIN_SUBINTERVALS + 1), reg.var(inside)]))
+        a, b = cuts[:-1, None], cuts[1:, None]
+        xq = 0.5 * (b - a) * xg[None, :] + 0.5 * (a + b)
+        tq = reg.label(xq.ravel())
+        dt_dx = np.ones_like(tq) if reg.t_sing is None else tq - reg.t_sing
+        contacts = _contacts(scene, tq)
+        wgt = (0.5 * (b - a) * wg[None, :]).ravel() * dt_dx * dl_dt * contacts["z_m"]
+        quadrature.append((xq, contacts, wgt, reg.label(cuts[:-1])))
     results = []
     for level in (1, 2):   # 1: the coarse interpolants, 2: the fine ones
         lows, fv, fh = [], [], 0.0
-        for reg, coarse, fine in regs:
+        for (_, coarse, fine), (xq, contacts, wgt, low) in zip(regs, quadrature, strict=True):
             x_n, w_n, vals = coarse if level == 1 else fine
-            piece = fam.pieces[reg.j]
-            l_ends = insert_surface(scene, [piece.t_lo, piece.t_hi], np.zeros(2))["l_m"]
-            dl_dt = abs(l_ends[1] - l_ends[0]) / (piece.t_hi - piece.t_lo)
-            inside = arcs[(arcs > reg.lo) & (arcs < reg.hi)]
-            cuts = np.unique(np.concatenate([
-                np.linspace(float(reg.var(reg.lo)), float(reg.var(reg.hi)),
-                            FORCE_MIN_SUBINTERVALS + 1), reg.var(inside)]))
-            a, b = cuts[:-1, None], cuts[1:, None]
-            xq = 0.5 * (b - a) * xg[None, :] + 0.5 * (a + b)
-            tq = reg.label(xq.ravel())
-            dt_dx = np.ones_like(tq) if reg.t_sing is None else tq - reg.t_sing
-            surf = insert_surface(scene, tq, barycentric(vals, x_n, w_n, xq.ravel()))
-            wgt = (0.5 * (b - a) * wg[None, :]).ravel() * dt_dx * dl_dt * surf["z_m"]
+            surf = insert_surface(scene, None, _interpolated(vals, x_n, w_n, xq.ravel()),
+                                  contacts)
             fv.append(scene.vessel_factor * (surf["p_v_Pa"] * wgt).reshape(xq.shape).sum(axis=1))
-            lows.append(reg.label(cuts[:-1]))
+            lows.append(low)
             fh += 2.0 * float(np.sum(surf["p_h_Pa"] * wgt))
         results.append((np.concatenate(lows), np.concatenate(fv), fh))
     (_, fv1, h1), (lows, fv2, h2) = results
