@@ -15,7 +15,7 @@ MC_TOLERANCE = 1e-9
 
 #: Field points per block of the utilisation: it is element-wise, so it is computed by blocks
 #: whose temporaries stay in the cache (the same values as in one pass).
-POINTS_PER_BLOCK = 8192
+POINTS_PER_BLOCK = 16384
 
 #: The ``meta`` entries :func:`admissibility` may report.
 META_KEYS = ("mc_utilisation_warning", "mc_utilisation_max", "mc_utilisation_max_z_m",

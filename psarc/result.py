@@ -212,7 +212,8 @@ def wall_table(scene: Scene, sigma_wall_eff, sigma_axis_eff, force_half) -> pd.D
 class _Block:
     """The float columns of a table of ``n_rows * n`` rows as the rows of one new block, filled
     in place (``cols[name]`` is the column seen as ``(n_rows, n)``): one allocation and no
-    copy of the whole table; :meth:`frame` makes the block the table's own."""
+    copy of the whole table; :meth:`frame` makes the table of its rows (owned by the table
+    alone)."""
 
     def __init__(self, names, n_rows: int, n: int):
         self.names, self.shape = list(names), (n_rows, n)
@@ -226,13 +227,13 @@ class _Block:
     def frame(self, ints: dict) -> pd.DataFrame:
         """The table: the integer columns ``ints`` (each broadcast to ``(n_rows, n)``) first,
         then the float columns in the order of ``names``."""
-        frame = pd.DataFrame(self.block.T, columns=self.names, copy=False)
-        for i, (name, value) in enumerate(ints.items()):
+        columns = {}
+        for name, value in ints.items():
             value = np.asarray(value)
-            col = np.empty(self.shape, dtype=value.dtype)
-            col[...] = value
-            frame.insert(i, name, col.reshape(-1))
-        return frame
+            col = columns[name] = np.empty(self.shape[0] * self.shape[1], dtype=value.dtype)
+            col.reshape(self.shape)[...] = value
+        columns.update(zip(self.names, self.block, strict=True))
+        return pd.DataFrame(columns, copy=False)   # the arrays themselves, not a copy
 
 
 def field_table(scene: Scene, eta, sigma_eff, extra=None) -> pd.DataFrame:
