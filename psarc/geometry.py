@@ -393,6 +393,11 @@ class CentredFamily:
         np.add(self.wall_height(r), x, out=x)
         return z, x
 
+    def _z(self, r, eta):
+        """``z`` of :meth:`points` alone (the same values)."""
+        r = np.asarray(r, dtype=float)[..., None] if np.ndim(r) else float(r)
+        return self.scale(r) * _sin_ratio(eta, self.theta_w)
+
     def theta(self, eta):
         r"""Angle of the arc normal to the vertical at the point ``eta``.
 
@@ -550,7 +555,7 @@ class CentredFamily:
             azimuth).
         """
         b2 = self.flux_coefficient_2d(eta, k_ratio)
-        z, _ = self.points(r, eta)
+        z = self._z(r, eta)
         return (z if self.axisymmetric else np.ones_like(z)) * b2
 
     def projected_area(self, r, eta_faces):
@@ -582,9 +587,11 @@ class CentredFamily:
         >>> round(float(fam.projected_area(2.0, np.linspace(0.0, 1.0, 5)).sum()), 12)   # = b
         1.5
         """
-        z, _ = self.points(r, eta_faces)
+        z = self._z(r, eta_faces)
         if self.axisymmetric:
-            z = 0.5 * z * z
+            half = 0.5 * z
+            half *= z        # 0.5 z z
+            z = half
         return np.diff(z, axis=-1)
 
     def _unit_fan(self, eta_faces):

@@ -214,7 +214,7 @@ def solve_accurate_result(scene: Scene, n_modes: int | None = None) -> Result:
     sol = solve_accurate(scene, n_modes=n_modes)
     check_stresses(scene, "accurate", [sol["sigma"], sol["wall"], sol["axis"]])
     A = scene.family.projected_area(scene.r, scene.eta_faces)
-    force = np.sum(A * sol["sigma"], axis=1)  # midpoint rule: for reference only
+    force = np.sum(np.multiply(A, sol["sigma"], out=A), axis=1)  # midpoint rule: for reference
     meta = {
         "method": "accurate",
         "n_modes": sol["n_modes"],
@@ -319,7 +319,7 @@ def solve_annular_accurate(scene: Scene, n_modes: int | None = None) -> Result:
     # local: each end stress against itself, where the field spans decades
     check_estimate(scene, "accurate", "local error estimate", sol["local_error_estimate"])
     A = scene.family.projected_area(scene.r, scene.eta_faces)
-    force = np.sum(A * sol["sigma"], axis=1)
+    force = np.sum(np.multiply(A, sol["sigma"], out=A), axis=1)
     meta = {"method": "accurate", "solver": "characteristics", "n_modes": sol["n_modes"],
             "error_estimate": sol["error_estimate"],
             "field_error_estimate": sol["field_error_estimate"], "pieces": _pieces(scene)}

@@ -36,6 +36,10 @@ from .chebyshev import (
 
 DEFAULT_MODES = 24
 
+#: Rows per block of an element-wise update of the node values (the temporaries stay in the
+#: cache).
+ROWS_PER_BLOCK = 512
+
 
 def semi_discrete_system(family: CentredFamily, k_ratio: float, gamma: float, m: int):
     """``(M, q, gamma_tau)`` of ``d sigma/d tau = M sigma + exp(gamma_tau tau) q`` at the nodes.
@@ -116,13 +120,13 @@ def _powers_applied(E, u0, n: int):
     powers = np.empty((K, m, m))
     powers[0] = np.eye(m)
     for k in range(1, K):
-        powers[k] = E @ powers[k - 1]
+        np.matmul(E, powers[k - 1], out=powers[k])
     big = E @ powers[K - 1]
     n_blocks = -(-n // K)
     starts = np.empty((n_blocks, m))
     starts[0] = u0
     for j in range(1, n_blocks):
-        starts[j] = big @ starts[j - 1]
+        np.matmul(big, starts[j - 1], out=starts[j])
     # state j K + k is E^k (E^K)^j u0: one matrix product of the starts and the stacked powers
     out = starts @ powers.transpose(2, 0, 1).reshape(m, K * m)     # (n_blocks, K m), C order
     return out.reshape(n_blocks * K, m)[:n]
@@ -150,12 +154,10 @@ def _homogeneous_march(M, tau, u0):
         return u
     out = np.empty((n, u0.size))
     out[0] = u0
-    cache = {}
-    for i, d in enumerate(np.diff(tau)):
-        E = cache.get(d)
-        if E is None:
-            E = cache[d] = expm(M * d)
-        out[i + 1] = E @ out[i]
+    steps, which = np.unique(np.diff(tau), return_inverse=True)
+    exps = [expm(M * d) for d in steps]
+    for i, j in enumerate(which.tolist()):
+        np.matmul(exps[j], out[i], out=out[i + 1])
     return out
 
 
@@ -215,7 +217,8 @@ def solve_nodes(scene: Scene, m: int, sigma_top=None):
         v = np.linalg.solve(shifted, q)
         growth = np.exp(g_tau * tau)
         sigma = _homogeneous_march(M, tau, sigma_top - growth[0] * v)
-        sigma += growth[:, None] * v[None, :]          # the particular solution
+        for i in range(0, sigma.shape[0], ROWS_PER_BLOCK):   # the particular solution
+            sigma[i:i + ROWS_PER_BLOCK] += np.multiply.outer(growth[i:i + ROWS_PER_BLOCK], v)
         # the largest |particular| is the product of the largest factors (rounding is monotone)
         p_max = np.max(growth) * np.max(np.abs(v))
         if p_max <= _SPLIT_CANCEL_MAX * max(np.max(sigma), -np.min(sigma), 1e-300):
