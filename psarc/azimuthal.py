@@ -26,6 +26,7 @@ import pandas as pd
 
 from .geometry import SILO, CentredFamily
 from .material import check_state
+from .scene import difference_blocks
 from .solvers.chebyshev import (
     interpolate_parity,
     parity_diff_matrices,
@@ -301,7 +302,7 @@ def sigma_phi_finite_difference(scene, eta, sigma):
 
 
 # ---- closures --------------------------------------------------------------------------------
-def hoop_stress_equilibrium(scene, sigma_eff, geometry=None, out=None):
+def hoop_stress_equilibrium(scene, sigma_eff, geometry=None, out=None, inner=False):
     r"""Hoop stress from the horizontal (radial) balance, at every cell centre. [Pa, real]
 
     .. math:: \sigma_\phi = \sigma_{zz} + z\left(\partial_z\sigma_{zz} +
@@ -311,8 +312,8 @@ def hoop_stress_equilibrium(scene, sigma_eff, geometry=None, out=None):
     derivatives in the (label, eta) grid by second-order finite differences (also at the
     ends) and the chain rule. It is the equilibrium value the march does not use (the march is
     the vertical balance): a post-processed estimate, first-order accurate like the field.
-    Computed by blocks of arcs (each with its neighbours for the differences: the same values
-    as in one pass, without field-sized temporaries).
+    Computed by blocks of arcs (each with the neighbours of its differences: the values of
+    one pass, without field-sized temporaries).
 
     Parameters
     ----------
@@ -325,68 +326,26 @@ def hoop_stress_equilibrium(scene, sigma_eff, geometry=None, out=None):
         already computed. [rad], [m], [m]
     out : ndarray, shape (n_arcs + 1, n_cells), optional
         Array to write the result into. [Pa]
+    inner : bool, optional
+        Only the innermost cells (the first column), from the three innermost ones (its
+        differences): shape ``(n_arcs + 1,)``.
 
     Returns
     -------
     ndarray, shape (n_arcs + 1, n_cells)
         The real hoop stress (``out`` if given). [Pa]
     """
-    return _hoop(scene, scene.eta_centres, sigma_eff, geometry, out)
-
-
-def inner_hoop_stress(scene, sigma_eff):
-    """The hoop stress of the innermost cells, ``hoop_stress_equilibrium(scene,
-    sigma_eff)[:, 0]``, from the three innermost cells (the differences of the first). [Pa]
-
-    Parameters
-    ----------
-    scene : psarc.scene.Scene
-        An annular scene with at least three cells per arc.
-    sigma_eff : ndarray, shape (n_arcs + 1, n_cells)
-        Effective radial stress at the cell centres. [Pa]
-
-    Returns
-    -------
-    ndarray, shape (n_arcs + 1,)
-        The real hoop stress of the innermost cells. [Pa]
-    """
-    return _hoop(scene, scene.eta_centres[:3], sigma_eff[:, :3], None, None)[:, 0]
-
-
-def _hoop(scene, eta, sigma_eff, geometry, out):
-    """:func:`hoop_stress_equilibrium` at the cells ``eta`` (the columns of ``sigma_eff``)."""
     fam, t = scene.family, scene.r
+    eta, sigma = (scene.eta_centres[:3], sigma_eff[:, :3]) if inner else (scene.eta_centres,
+                                                                           sigma_eff)
     th, z, x = (fam.theta(eta, t), *fam.points(t, eta)) if geometry is None else geometry
-    out = np.empty(sigma_eff.shape) if out is None else out
-    for i0, i1, lo, hi in _row_blocks(t):
+    out = np.empty(sigma.shape) if out is None else out
+    for i0, i1, lo, hi in difference_blocks(t, ROWS_PER_BLOCK):
         rows = slice(lo, hi)
-        hoop = _hoop_rows(fam.s, scene.k_ratio, t[rows], eta, sigma_eff[rows], th[rows],
-                          z[rows], x[rows])
+        hoop = _hoop_rows(fam.s, scene.k_ratio, t[rows], eta, sigma[rows], th[rows], z[rows],
+                          x[rows])
         np.subtract(hoop[i0 - lo:i1 - lo], scene.T, out=out[i0:i1])
-    return out
-
-
-def _row_blocks(t):
-    """``(i0, i1, lo, hi)``: blocks ``i0:i1`` of the arcs ``t``, each with the rows ``lo:hi``
-    its differences need (:func:`numpy.gradient`, second order at the ends), so that a
-    block's derivatives are those of one pass over all rows. One block where a block's
-    spacing would be uniform and the whole one not (``numpy.gradient`` then takes its other
-    formula)."""
-    n_rows = t.size
-    steps = np.diff(t)
-    uniform = steps.size == 0 or bool(np.all(steps == steps[0]))
-    blocks = []
-    for i0 in range(0, n_rows, ROWS_PER_BLOCK):
-        i1 = min(i0 + ROWS_PER_BLOCK, n_rows)
-        lo, hi = max(i0 - 1, 0), min(i1 + 1, n_rows)   # the neighbours of the differences
-        if hi - lo < 3:                                  # the three rows of an end's stencil
-            lo = max(hi - 3, 0)
-            hi = min(lo + 3, n_rows)
-        own = steps[lo:hi - 1]
-        if own.size and bool(np.all(own == own[0])) != uniform:
-            return [(0, n_rows, 0, n_rows)]
-        blocks.append((i0, i1, lo, hi))
-    return blocks
+    return out[:, 0] if inner else out
 
 
 def _hoop_rows(s, k, t, eta, sR, th, z, x):
@@ -397,27 +356,15 @@ def _hoop_rows(s, k, t, eta, sR, th, z, x):
     # n = (sin th, s cos th) carries sigma_R, tangent (cos th, -s sin th) carries sigma_theta.
     s_zz = sR * st * st + sT * ct * ct
     s_zx = s * (sR - sT) * st * ct
-    z_t, x_t = np.gradient(z, t, axis=0, edge_order=2), np.gradient(x, t, axis=0, edge_order=2)
-    z_e, x_e = np.gradient(z, eta, axis=1, edge_order=2), np.gradient(x, eta, axis=1, edge_order=2)
+
+    def grad(f):  # d/dt and d/deta on the (t, eta) grid
+        return np.gradient(f, t, axis=0, edge_order=2), np.gradient(f, eta, axis=1, edge_order=2)
+
+    (z_t, z_e), (x_t, x_e) = grad(z), grad(x)
     jac = z_t * x_e - z_e * x_t
-
-    def d_dz(f):
-        """``df/dz`` on the (t, eta) grid by the chain rule [unit of f per m]."""
-        f_t, f_e = (
-            np.gradient(f, t, axis=0, edge_order=2),
-            np.gradient(f, eta, axis=1, edge_order=2),
-        )
-        return (f_t * x_e - f_e * x_t) / jac
-
-    def d_dx(f):
-        """``df/dx`` on the (t, eta) grid by the chain rule [unit of f per m]."""
-        f_t, f_e = (
-            np.gradient(f, t, axis=0, edge_order=2),
-            np.gradient(f, eta, axis=1, edge_order=2),
-        )
-        return (-f_t * z_e + f_e * z_t) / jac
-
-    return s_zz + z * (d_dz(s_zz) + d_dx(s_zx))
+    (a_t, a_e), (c_t, c_e) = grad(s_zz), grad(s_zx)
+    # d(s_zz)/dz + d(s_zx)/dx by the chain rule
+    return s_zz + z * ((a_t * x_e - a_e * x_t) / jac + (-c_t * z_e + c_e * z_t) / jac)
 
 
 def haar_von_karman(sigma_R_eff, sigma_theta_eff, state: str):

@@ -226,7 +226,6 @@ def polygon_moment(zs, xs):
 # ---- families of the two case studies ----------------------------------------------------
 
 
-
 @dataclass(frozen=True)
 class CentredFamily:
     r"""A family of arcs centred on the axis: silo (vertical translates) or hopper (similar arcs).
@@ -364,8 +363,7 @@ class CentredFamily:
             Normalised position along the arc, :math:`\eta = \theta/\theta_w` in [0, 1]:
             0 on the axis, 1 at the wall. [-]
         out : tuple of two ndarray, optional
-            Arrays of the shape of the result to write ``z`` and ``x`` into (the same values,
-            without new arrays). [m]
+            Arrays of the shape of the result to write ``z`` and ``x`` into. [m]
 
         Returns
         -------
@@ -381,22 +379,16 @@ class CentredFamily:
         >>> z.shape, [round(float(v), 6) for v in x[1]]
         ((2, 2), [2.168823, 1.732051])
         """
+        z, x = (None, None) if out is None else out
+        z = self._z(r, eta, z)
         r = np.asarray(r, dtype=float)[..., None] if np.ndim(r) else float(r)
-        L = self.scale(r)
-        if out is None:
-            z = L * _sin_ratio(eta, self.theta_w)
-            x = self.wall_height(r) + self.s * L * _cos_ratio(eta, self.theta_w)
-            return z, x
-        z, x = out
-        np.multiply(L, _sin_ratio(eta, self.theta_w), out=z)
-        np.multiply(self.s * L, _cos_ratio(eta, self.theta_w), out=x)
-        np.add(self.wall_height(r), x, out=x)
-        return z, x
+        x = np.multiply(self.s * self.scale(r), _cos_ratio(eta, self.theta_w), out=x)
+        return z, np.add(self.wall_height(r), x, out=None if out is None else x)
 
-    def _z(self, r, eta):
-        """``z`` of :meth:`points` alone (the same values)."""
+    def _z(self, r, eta, out=None):
+        """``z`` of :meth:`points` alone."""
         r = np.asarray(r, dtype=float)[..., None] if np.ndim(r) else float(r)
-        return self.scale(r) * _sin_ratio(eta, self.theta_w)
+        return np.multiply(self.scale(r), _sin_ratio(eta, self.theta_w), out=out)
 
     def theta(self, eta):
         r"""Angle of the arc normal to the vertical at the point ``eta``.
@@ -554,8 +546,7 @@ class CentredFamily:
             ``w b_hat``, shaped as in :meth:`points`. [-] in 2D, [m] in 3D (per radian of
             azimuth).
         """
-        b2 = self.flux_coefficient_2d(eta, k_ratio)
-        z = self._z(r, eta)
+        z, b2 = self._z(r, eta), self.flux_coefficient_2d(eta, k_ratio)
         return (z if self.axisymmetric else np.ones_like(z)) * b2
 
     def projected_area(self, r, eta_faces):
@@ -588,11 +579,7 @@ class CentredFamily:
         1.5
         """
         z = self._z(r, eta_faces)
-        if self.axisymmetric:
-            half = 0.5 * z
-            half *= z        # 0.5 z z
-            z = half
-        return np.diff(z, axis=-1)
+        return np.diff(np.multiply(0.5 * z, z, out=z) if self.axisymmetric else z, axis=-1)
 
     def _unit_fan(self, eta_faces):
         """Area and first moment of the fan cells from the apex to the arc ``r = 1`` (hopper)."""

@@ -17,7 +17,7 @@ import pandas as pd
 
 from . import material as mat
 from .annular_arcs import LINE, unit_normal
-from .azimuthal import haar_von_karman, inner_hoop_stress
+from .azimuthal import haar_von_karman, hoop_stress_equilibrium
 from .solvers.characteristics import ODE_ERROR_FACTOR, RTOL
 from .solvers.chebyshev import barycentric
 
@@ -532,7 +532,7 @@ def rathole_table(scene, sigma_eff, inner_sigma_eff) -> pd.DataFrame:
     ang = np.degrees(np.arctan2(np.abs(cross), np.abs(tang @ normal)))
     s_theta_b = scene.k_ratio * inner_sigma_eff - scene.T
     s_R_b = inner_sigma_eff - scene.T
-    hoop = inner_hoop_stress(scene, sigma_eff)
+    hoop = hoop_stress_equilibrium(scene, sigma_eff, inner=True)
     hvk = (
         float(haar_von_karman(inner_sigma_eff, scene.k_ratio * inner_sigma_eff, scene.state))
         - scene.T

@@ -170,6 +170,42 @@ def check_stresses(scene, method: str, sigma_eff) -> None:
                              "use method='explicit' or milder inputs")
 
 
+def difference_blocks(r, rows: int) -> list:
+    """Blocks of about ``rows`` consecutive arcs ``r``, each with the arcs its second-order
+    differences along ``r`` need (:func:`numpy.gradient`, also at the ends), so that the
+    differences of each block are those of one pass over all arcs.
+
+    Parameters
+    ----------
+    r : ndarray
+        The arc labels. [m]
+    rows : int
+        Arcs per block. [-]
+
+    Returns
+    -------
+    list of (i0, i1, lo, hi)
+        Block ``i0:i1`` and the rows ``lo:hi`` it is computed on. One block of all arcs where
+        a block's spacing would be uniform and the whole spacing not (:func:`numpy.gradient`
+        takes another formula for uniform spacing).
+    """
+    n = r.size
+    steps = np.diff(r)
+    uniform = steps.size == 0 or bool(np.all(steps == steps[0]))
+    blocks = []
+    for i0 in range(0, n, rows):
+        i1 = min(i0 + rows, n)
+        lo, hi = max(i0 - 1, 0), min(i1 + 1, n)   # the neighbours of the differences
+        if hi - lo < 3:                            # the three rows of an end's stencil
+            lo = max(hi - 3, 0)
+            hi = min(lo + 3, n)
+        own = steps[lo:hi - 1]
+        if own.size and bool(np.all(own == own[0])) != uniform:
+            return [(0, n, 0, n)]
+        blocks.append((i0, i1, lo, hi))
+    return blocks
+
+
 def coefficients(scene: Scene):
     """Coefficient arrays ``A, B, W, dr`` of the explicit march for a scene (docs/theory.md 5.2).
 
