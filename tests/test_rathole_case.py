@@ -112,6 +112,29 @@ def test_hoop_stress_of_a_manufactured_field():
     np.testing.assert_allclose(hoop, 1000.0 + 1500.0 * z * z, rtol=1e-3)
 
 
+@pytest.mark.parametrize("grid", ["solved", "uniform", "half uniform"])
+def test_hoop_stress_by_blocks_of_arcs_is_that_of_one_pass(monkeypatch, grid):
+    # the hoop stress is computed by blocks of arcs, each with the neighbours of its differences
+    # (psarc.scene.difference_blocks): at any block size it is the one-pass value, bit for bit,
+    # also where the spacing is uniform in parts or throughout (numpy.gradient's other formula)
+    import dataclasses
+
+    import psarc.azimuthal as az
+    sc = psarc.solve("rathole3d", **BASE).scene
+    top, h = np.floor(sc.r[0] * 2.0 ** 20) / 2.0 ** 20, 3.0 * 2.0 ** -12   # exactly uniform steps
+    t = {"solved": sc.r, "uniform": top - h * np.arange(sc.r.size),
+         "half uniform": np.concatenate([top - h * np.arange(20), sc.r[20:]])}[grid]
+    sc = dataclasses.replace(sc, r=t)
+    z, _ = sc.family.points(t, sc.eta_centres)
+    sigma = 1000.0 + 500.0 * z * z + np.cos(7.0 * z)
+    monkeypatch.setattr(az, "ROWS_PER_BLOCK", t.size)
+    one_pass = hoop_stress_equilibrium(sc, sigma)
+    for rows in (1, 2, 3, 5, 64):
+        monkeypatch.setattr(az, "ROWS_PER_BLOCK", rows)
+        assert np.array_equal(hoop_stress_equilibrium(sc, sigma), one_pass)
+        assert np.array_equal(hoop_stress_equilibrium(sc, sigma, inner=True), one_pass[:, 0])
+
+
 def test_jenike_criterion_form():
     sigma_c = unconfined_yield_strength(2000.0, 40.0)
     J = mat.material_ratio_mohr_coulomb(40.0)
