@@ -155,7 +155,7 @@ def _homogeneous_march(M, tau, u0):
     out = np.empty((n, u0.size))
     out[0] = u0
     steps, which = np.unique(np.diff(tau), return_inverse=True)
-    exps = [expm(M * d) for d in steps]
+    exps = expm(M[None, :, :] * steps[:, None, None])   # one per distinct step
     for i, j in enumerate(which.tolist()):
         np.matmul(exps[j], out[i], out=out[i + 1])
     return out
