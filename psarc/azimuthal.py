@@ -26,7 +26,7 @@ import pandas as pd
 
 from .geometry import SILO, CentredFamily
 from .material import check_state
-from .scene import difference_blocks
+from .scene import Differences
 from .solvers.chebyshev import (
     interpolate_parity,
     parity_diff_matrices,
@@ -340,31 +340,26 @@ def hoop_stress_equilibrium(scene, sigma_eff, geometry=None, out=None, inner=Fal
                                                                            sigma_eff)
     th, z, x = (fam.theta(eta, t), *fam.points(t, eta)) if geometry is None else geometry
     out = np.empty(sigma.shape) if out is None else out
-    for i0, i1, lo, hi in difference_blocks(t, ROWS_PER_BLOCK):
-        rows = slice(lo, hi)
-        hoop = _hoop_rows(fam.s, scene.k_ratio, t[rows], eta, sigma[rows], th[rows], z[rows],
-                          x[rows])
-        np.subtract(hoop[i0 - lo:i1 - lo], scene.T, out=out[i0:i1])
+    d_t, d_eta = Differences(t), Differences(eta)
+    for i0, i1, lo, hi in d_t.blocks(ROWS_PER_BLOCK):
+        rows, own = slice(lo, hi), slice(i0 - lo, i1 - lo)
+        sR, sT = sigma[rows], scene.k_ratio * sigma[rows]
+        st, ct = np.sin(th[rows]), np.cos(th[rows])
+        # n = (sin th, s cos th) carries sigma_R, tangent (cos th, -s sin th) sigma_theta.
+        s_zz = sR * st * st + sT * ct * ct
+        s_zx = fam.s * (sR - sT) * st * ct
+
+        def grad(f, lo=lo, i0=i0, i1=i1, own=own):  # d/dt and d/deta at the block's arcs
+            return d_t.rows(f, lo, i0, i1), d_eta.columns(f[own])
+
+        (z_t, z_e), (x_t, x_e) = grad(z[rows]), grad(x[rows])
+        jac = z_t * x_e - z_e * x_t
+        (a_t, a_e), (c_t, c_e) = grad(s_zz), grad(s_zx)
+        # d(s_zz)/dz + d(s_zx)/dx by the chain rule
+        hoop = s_zz[own] + z[i0:i1] * ((a_t * x_e - a_e * x_t) / jac
+                                       + (-c_t * z_e + c_e * z_t) / jac)
+        np.subtract(hoop, scene.T, out=out[i0:i1])
     return out[:, 0] if inner else out
-
-
-def _hoop_rows(s, k, t, eta, sR, th, z, x):
-    """The effective hoop stress of :func:`hoop_stress_equilibrium` on consecutive arcs ``t``
-    (the first and last rows are ends of the differences). [Pa]"""
-    sT = k * sR
-    st, ct = np.sin(th), np.cos(th)
-    # n = (sin th, s cos th) carries sigma_R, tangent (cos th, -s sin th) carries sigma_theta.
-    s_zz = sR * st * st + sT * ct * ct
-    s_zx = s * (sR - sT) * st * ct
-
-    def grad(f):  # d/dt and d/deta on the (t, eta) grid
-        return np.gradient(f, t, axis=0, edge_order=2), np.gradient(f, eta, axis=1, edge_order=2)
-
-    (z_t, z_e), (x_t, x_e) = grad(z), grad(x)
-    jac = z_t * x_e - z_e * x_t
-    (a_t, a_e), (c_t, c_e) = grad(s_zz), grad(s_zx)
-    # d(s_zz)/dz + d(s_zx)/dx by the chain rule
-    return s_zz + z * ((a_t * x_e - a_e * x_t) / jac + (-c_t * z_e + c_e * z_t) / jac)
 
 
 def haar_von_karman(sigma_R_eff, sigma_theta_eff, state: str):

@@ -180,7 +180,7 @@ FORCE_MIN_SUBINTERVALS = 8
 
 #: Points per block of the interpolation at the quadrature points (a power of two: the blocks
 #: of the matrix products divide it, so the values are those of one product).
-POINTS_PER_BLOCK = 512
+POINTS_PER_BLOCK = 1024
 
 
 def _interpolated(values, x, w, x_out):

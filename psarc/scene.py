@@ -170,40 +170,77 @@ def check_stresses(scene, method: str, sigma_eff) -> None:
                              "use method='explicit' or milder inputs")
 
 
-def difference_blocks(r, rows: int) -> list:
-    """Blocks of about ``rows`` consecutive arcs ``r``, each with the arcs its second-order
-    differences along ``r`` need (:func:`numpy.gradient`, also at the ends), so that the
-    differences of each block are those of one pass over all arcs.
+class Differences:
+    """Second-order differences at the sampled points ``x`` (increasing or decreasing, at least
+    three): the formulas and operations of ``numpy.gradient(f, x, edge_order=2)`` (the same
+    values, bit for bit, also for uniform spacing), with the coefficients computed once, and
+    along the first axis on any block of rows.
 
     Parameters
     ----------
-    r : ndarray
-        The arc labels. [m]
-    rows : int
-        Arcs per block. [-]
-
-    Returns
-    -------
-    list of (i0, i1, lo, hi)
-        Block ``i0:i1`` and the rows ``lo:hi`` it is computed on. One block of all arcs where
-        a block's spacing would be uniform and the whole spacing not (:func:`numpy.gradient`
-        takes another formula for uniform spacing).
+    x : array_like
+        The points. [any unit]
     """
-    n = r.size
-    steps = np.diff(r)
-    uniform = steps.size == 0 or bool(np.all(steps == steps[0]))
-    blocks = []
-    for i0 in range(0, n, rows):
-        i1 = min(i0 + rows, n)
-        lo, hi = max(i0 - 1, 0), min(i1 + 1, n)   # the neighbours of the differences
-        if hi - lo < 3:                            # the three rows of an end's stencil
-            lo = max(hi - 3, 0)
-            hi = min(lo + 3, n)
-        own = steps[lo:hi - 1]
-        if own.size and bool(np.all(own == own[0])) != uniform:
-            return [(0, n, 0, n)]
-        blocks.append((i0, i1, lo, hi))
-    return blocks
+
+    def __init__(self, x):
+        d = np.diff(np.asarray(x, dtype=float))
+        if d.size < 2:
+            raise ValueError(f"x must have at least 3 points for second-order differences, got "
+                             f"{d.size + 1}")
+        self.n, self.uniform = d.size + 1, bool(np.all(d == d[0]))
+        if self.uniform:
+            h = d[0]
+            self.twice = 2. * h
+            self.first, self.last = (-1.5 / h, 2. / h, -0.5 / h), (0.5 / h, -2. / h, 1.5 / h)
+            return
+        dx1, dx2 = d[0:-1], d[1:]
+        self.abc = (-(dx2) / (dx1 * (dx1 + dx2)), (dx2 - dx1) / (dx1 * dx2),
+                    dx1 / (dx2 * (dx1 + dx2)))
+        dx1, dx2 = d[0], d[1]
+        self.first = (-(2. * dx1 + dx2) / (dx1 * (dx1 + dx2)), (dx1 + dx2) / (dx1 * dx2),
+                      - dx1 / (dx2 * (dx1 + dx2)))
+        dx1, dx2 = d[-2], d[-1]
+        self.last = ((dx2) / (dx1 * (dx1 + dx2)), - (dx2 + dx1) / (dx1 * dx2),
+                     (2. * dx2 + dx1) / (dx2 * (dx1 + dx2)))
+
+    def blocks(self, rows: int):
+        """``(i0, i1, lo, hi)``: blocks ``i0:i1`` of about ``rows`` points and the points
+        ``lo:hi`` their differences read."""
+        for i0 in range(0, self.n, rows):
+            i1 = min(i0 + rows, self.n)
+            yield i0, i1, max(min(i0 - 1, self.n - 3), 0), min(max(i1 + 1, 3), self.n)
+
+    def rows(self, g, lo: int, i0: int, i1: int):
+        """Differences along the first axis at the points ``i0:i1`` of values ``g`` given at
+        the points ``lo:lo + len(g)`` (:meth:`blocks`)."""
+        out = np.empty((i1 - i0,) + g.shape[1:])
+        j0, j1 = max(i0, 1), min(i1, self.n - 1)      # the inner points of the block
+        if j1 > j0:
+            f0, f1, f2 = (g[j0 + k - lo:j1 + k - lo] for k in (-1, 0, 1))
+            if self.uniform:
+                out[j0 - i0:j1 - i0] = (f2 - f0) / self.twice
+            else:
+                a, b, c = (v[j0 - 1:j1 - 1].reshape((-1,) + (1,) * (g.ndim - 1))
+                           for v in self.abc)
+                out[j0 - i0:j1 - i0] = a * f0 + b * f1 + c * f2
+        for end, (a, b, c), at in ((0, self.first, (0, 1, 2)),
+                                   (self.n - 1, self.last, (-3, -2, -1))):
+            if i0 <= end < i1:
+                f0, f1, f2 = (g[k % self.n - lo] for k in at)
+                out[end - i0] = a * f0 + b * f1 + c * f2
+        return out
+
+    def columns(self, g):
+        """Differences along the last axis of ``g`` (all the points)."""
+        out = np.empty(g.shape)
+        if self.uniform:
+            out[..., 1:-1] = (g[..., 2:] - g[..., :-2]) / self.twice
+        else:
+            a, b, c = self.abc
+            out[..., 1:-1] = a * g[..., :-2] + b * g[..., 1:-1] + c * g[..., 2:]
+        for end, (a, b, c), at in ((0, self.first, (0, 1, 2)), (-1, self.last, (-3, -2, -1))):
+            out[..., end] = a * g[..., at[0]] + b * g[..., at[1]] + c * g[..., at[2]]
+        return out
 
 
 def coefficients(scene: Scene):

@@ -115,8 +115,8 @@ def test_hoop_stress_of_a_manufactured_field():
 @pytest.mark.parametrize("grid", ["solved", "uniform", "half uniform"])
 def test_hoop_stress_by_blocks_of_arcs_is_that_of_one_pass(monkeypatch, grid):
     # the hoop stress is computed by blocks of arcs, each with the neighbours of its differences
-    # (psarc.scene.difference_blocks): at any block size it is the one-pass value, bit for bit,
-    # also where the spacing is uniform in parts or throughout (numpy.gradient's other formula)
+    # (psarc.scene.Differences): at any block size it is the one-pass value, bit for bit, also
+    # where the spacing is uniform in parts or throughout (numpy.gradient's other formula)
     import dataclasses
 
     import psarc.azimuthal as az
@@ -133,6 +133,29 @@ def test_hoop_stress_by_blocks_of_arcs_is_that_of_one_pass(monkeypatch, grid):
         monkeypatch.setattr(az, "ROWS_PER_BLOCK", rows)
         assert np.array_equal(hoop_stress_equilibrium(sc, sigma), one_pass)
         assert np.array_equal(hoop_stress_equilibrium(sc, sigma, inner=True), one_pass[:, 0])
+
+
+@pytest.mark.parametrize("spacing", ["random", "decreasing", "exactly uniform", "half uniform"])
+def test_differences_are_those_of_numpy_gradient(spacing):
+    # psarc.scene.Differences: numpy.gradient's second-order formulas with the coefficients
+    # computed once, on blocks of rows: the same values bit for bit
+    from psarc.scene import Differences
+    rng = np.random.default_rng(3)
+    uniform = 1.0 - 3.0 * 2.0 ** -12 * np.arange(40)
+    x = {"random": np.sort(rng.uniform(0.0, 3.0, 40)),
+         "decreasing": np.sort(rng.uniform(0.0, 3.0, 40))[::-1],
+         "exactly uniform": uniform,
+         "half uniform": np.concatenate([uniform[:20], np.sort(rng.uniform(-2.0, 0.9, 20))[::-1]])
+         }[spacing]
+    f = rng.standard_normal((40, 7))
+    d = Differences(x)
+    assert d.uniform == (spacing == "exactly uniform")
+    for rows in (1, 2, 3, 7, 40):
+        blocks = [d.rows(f[lo:hi], lo, i0, i1) for i0, i1, lo, hi in d.blocks(rows)]
+        assert np.array_equal(np.concatenate(blocks), np.gradient(f, x, axis=0, edge_order=2))
+    assert np.array_equal(d.columns(f.T), np.gradient(f.T, x, axis=1, edge_order=2))
+    with pytest.raises(ValueError, match="at least 3 points"):
+        Differences(x[:2])
 
 
 def test_jenike_criterion_form():
