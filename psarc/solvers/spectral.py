@@ -120,13 +120,13 @@ def _powers_applied(E, u0, n: int):
     powers = np.empty((K, m, m))
     powers[0] = np.eye(m)
     for k in range(1, K):
-        np.matmul(E, powers[k - 1], out=powers[k])
+        E.dot(powers[k - 1], out=powers[k])
     big = E @ powers[K - 1]
     n_blocks = -(-n // K)
     starts = np.empty((n_blocks, m))
     starts[0] = u0
     for j in range(1, n_blocks):
-        np.matmul(big, starts[j - 1], out=starts[j])
+        big.dot(starts[j - 1], out=starts[j])
     # state j K + k is E^k (E^K)^j u0: one matrix product of the starts and the stacked powers
     out = starts @ powers.transpose(2, 0, 1).reshape(m, K * m)     # (n_blocks, K m), C order
     return out.reshape(n_blocks * K, m)[:n]
@@ -157,7 +157,7 @@ def _homogeneous_march(M, tau, u0):
     steps, which = np.unique(np.diff(tau), return_inverse=True)
     exps = expm(M[None, :, :] * steps[:, None, None])   # one per distinct step
     for i, j in enumerate(which.tolist()):
-        np.matmul(exps[j], out[i], out=out[i + 1])
+        exps[j].dot(out[i], out=out[i + 1])   # (ndarray.dot: the least overhead)
     return out
 
 
