@@ -204,15 +204,38 @@ class Differences:
                      (2. * dx2 + dx1) / (dx2 * (dx1 + dx2)))
 
     def blocks(self, rows: int):
-        """``(i0, i1, lo, hi)``: blocks ``i0:i1`` of about ``rows`` points and the points
-        ``lo:hi`` their differences read."""
+        """The blocks of the points for :meth:`rows`.
+
+        Parameters
+        ----------
+        rows : int
+            Points per block (the last may have fewer). [-]
+
+        Yields
+        ------
+        tuple of int
+            ``(i0, i1, lo, hi)``: the block ``i0:i1`` and the points ``lo:hi`` its
+            differences read.
+        """
         for i0 in range(0, self.n, rows):
             i1 = min(i0 + rows, self.n)
             yield i0, i1, max(min(i0 - 1, self.n - 3), 0), min(max(i1 + 1, 3), self.n)
 
     def rows(self, g, lo: int, i0: int, i1: int):
-        """Differences along the first axis at the points ``i0:i1`` of values ``g`` given at
-        the points ``lo:lo + len(g)`` (:meth:`blocks`)."""
+        """Differences along the first axis at the points ``i0:i1`` of one block.
+
+        Parameters
+        ----------
+        g : ndarray
+            Values at the points ``lo:lo + len(g)`` along the first axis. [any unit]
+        lo, i0, i1 : int
+            The first point of ``g`` and the block (:meth:`blocks`). [-]
+
+        Returns
+        -------
+        ndarray
+            ``dg/dx`` at the points ``i0:i1``, shape ``(i1 - i0,) + g.shape[1:]``.
+        """
         out = np.empty((i1 - i0,) + g.shape[1:])
         j0, j1 = max(i0, 1), min(i1, self.n - 1)      # the inner points of the block
         if j1 > j0:
@@ -231,7 +254,18 @@ class Differences:
         return out
 
     def columns(self, g):
-        """Differences along the last axis of ``g`` (all the points)."""
+        """Differences along the last axis.
+
+        Parameters
+        ----------
+        g : ndarray
+            Values at all the points along the last axis. [any unit]
+
+        Returns
+        -------
+        ndarray
+            ``dg/dx``, of the shape of ``g``.
+        """
         out = np.empty(g.shape)
         if self.uniform:
             out[..., 1:-1] = (g[..., 2:] - g[..., :-2]) / self.twice
