@@ -70,6 +70,22 @@ def test_lazy_tables_are_the_same_whichever_is_read_first(case, method):
         assert np.isfinite(lazy.field["sigma_phi_Pa"]).any()   # the hoop stress is in it
 
 
+@pytest.mark.parametrize("case", ["cone3d", "insert3d"])
+def test_a_field_table_owns_its_columns(case):
+    # the columns are filled in place in one block (psarc.result): none shares memory with
+    # another, with the scene or with a later result, so writing into the table changes nothing
+    # else
+    res = solve(case, "accurate")
+    fld, r = res.field, res.scene.r.copy()
+    columns = [fld[c].to_numpy() for c in fld.columns]
+    assert not any(np.shares_memory(a, b) for i, a in enumerate(columns) for b in columns[i + 1:])
+    assert not any(np.shares_memory(a, res.scene.r) for a in columns)
+    fld.loc[:, ["r_m", "eta", "sigma_R_Pa"]] = -1.0
+    assert np.array_equal(res.scene.r, r)
+    frames_equal(solve(case, "accurate").field.drop(columns=["r_m", "eta", "sigma_R_Pa"]),
+                 fld.drop(columns=["r_m", "eta", "sigma_R_Pa"]))
+
+
 def test_a_lazy_result_pickles_with_its_tables():
     res = solve("cone3d", "accurate")
     back = pickle.loads(pickle.dumps(res))
