@@ -150,7 +150,7 @@ def horizontal_divergence(family: CentredFamily, k_ratio: float, r, eta, sigma, 
     return (zz_r * x_eta - zz_eta * x_r) / jac + (zx_eta * z_r - zx_r * z_eta) / jac
 
 
-def horizontal_residual_spectral(scene, eta, n_modes: int | None = None, nodes=None):
+def horizontal_residual_spectral(scene, eta, n_modes: int | None = None, nodes=None, out=None):
     """Plane-strain horizontal-balance residual on every arc of a scene, spectral. [Pa/m]
 
     :func:`horizontal_divergence` of the spectral solution (:func:`spectral_derivatives`),
@@ -167,17 +167,19 @@ def horizontal_residual_spectral(scene, eta, n_modes: int | None = None, nodes=N
         Modes of the spectral solution (default 24). [-]
     nodes : ndarray, optional
         Node values already computed with ``n_modes`` modes (as :func:`sigma_phi_spectral`).
+    out : ndarray, shape (n_arcs + 1, len(eta)), optional
+        C-contiguous array to write the result into. [Pa/m]
 
     Returns
     -------
     ndarray, shape (n_arcs + 1, len(eta))
-        The residual. [Pa/m]
+        The residual (``out`` if given). [Pa/m]
     """
     m = DEFAULT_MODES + max(4, DEFAULT_MODES // 2) if n_modes is None else int(n_modes)
     nodes = solve_nodes(scene, m) if nodes is None else nodes
     ops = horizontal_balance_operators(scene.family, scene.k_ratio, scene.gamma, scene.r,
                                        nodes.shape[1], eta)
-    out = _applied(nodes, ops, "div")
+    out = _applied(nodes, ops, "div", out)
     out /= ops["L"][:, None]
     return out
 

@@ -230,8 +230,8 @@ def solve_accurate_result(scene: Scene, n_modes: int | None = None) -> Result:
         if scene.family.axisymmetric:  # hoop stress, horizontal balance (docs/theory-3d.md 1)
             extra = {"sigma_phi_Pa": sigma_phi}
         else:  # the plane-strain model's horizontal-balance residual (docs/theory-3d.md 1.7a)
-            extra = {"horizontal_residual_Pa_m": horizontal_residual_spectral(
-                scene, scene.eta_centres, sol["n_modes"], nodes=sol["nodes"])}
+            extra = {"horizontal_residual_Pa_m": lambda out: horizontal_residual_spectral(
+                scene, scene.eta_centres, sol["n_modes"], nodes=sol["nodes"], out=out)}
         return field_table(scene, scene.eta_centres, sol["sigma"], extra)
 
     return Result(case=scene.case, wall=wall_table(scene, sol["wall"], sol["axis"], force),
