@@ -26,6 +26,7 @@ import pandas as pd
 
 from .geometry import SILO, CentredFamily
 from .material import check_state
+from .scene import Differences
 from .solvers.chebyshev import (
     interpolate_parity,
     parity_diff_matrices,
@@ -149,7 +150,7 @@ def horizontal_divergence(family: CentredFamily, k_ratio: float, r, eta, sigma, 
     return (zz_r * x_eta - zz_eta * x_r) / jac + (zx_eta * z_r - zx_r * z_eta) / jac
 
 
-def horizontal_residual_spectral(scene, eta, n_modes: int | None = None, nodes=None):
+def horizontal_residual_spectral(scene, eta, n_modes: int | None = None, nodes=None, out=None):
     """Plane-strain horizontal-balance residual on every arc of a scene, spectral. [Pa/m]
 
     :func:`horizontal_divergence` of the spectral solution (:func:`spectral_derivatives`),
@@ -166,26 +167,35 @@ def horizontal_residual_spectral(scene, eta, n_modes: int | None = None, nodes=N
         Modes of the spectral solution (default 24). [-]
     nodes : ndarray, optional
         Node values already computed with ``n_modes`` modes (as :func:`sigma_phi_spectral`).
+    out : ndarray, shape (n_arcs + 1, len(eta)), optional
+        C-contiguous array to write the result into. [Pa/m]
 
     Returns
     -------
     ndarray, shape (n_arcs + 1, len(eta))
-        The residual. [Pa/m]
+        The residual (``out`` if given). [Pa/m]
     """
     m = DEFAULT_MODES + max(4, DEFAULT_MODES // 2) if n_modes is None else int(n_modes)
     nodes = solve_nodes(scene, m) if nodes is None else nodes
     ops = horizontal_balance_operators(scene.family, scene.k_ratio, scene.gamma, scene.r,
                                        nodes.shape[1], eta)
-    out = _applied(nodes, ops, "div")
+    out = _applied(nodes, ops, "div", out)
     out /= ops["L"][:, None]
     return out
 
 
-def _applied(nodes, ops, name):
-    """``nodes @ ops[name]`` plus its rank-one forcing ``g f^T``, in one array. [Pa or Pa]"""
-    out = nodes @ ops[name]
+#: Rows per block of an element-wise update of a field-sized array (a few tens of kB: the
+#: temporaries stay in the cache and no field-sized temporary is made).
+ROWS_PER_BLOCK = 256
+
+
+def _applied(nodes, ops, name, out=None):
+    """``nodes @ ops[name]`` plus its rank-one forcing ``g f^T``, in one array (``out`` if
+    given), the forcing added by blocks of rows. [Pa or Pa]"""
+    out = np.matmul(nodes, ops[name], out=out)
     g, f = ops[f"{name}_forcing"]
-    out += np.multiply.outer(g, f)
+    for i in range(0, out.shape[0], ROWS_PER_BLOCK):
+        out[i:i + ROWS_PER_BLOCK] += np.multiply.outer(g[i:i + ROWS_PER_BLOCK], f)
     return out
 
 
@@ -231,7 +241,7 @@ def spectral_derivatives(family: CentredFamily, k_ratio: float, gamma: float, r,
             interpolate_parity(d_deta, m, eta, -1))
 
 
-def sigma_phi_spectral(scene, eta, n_modes: int | None = None, nodes=None):
+def sigma_phi_spectral(scene, eta, n_modes: int | None = None, nodes=None, out=None):
     """Effective hoop stress on every arc of a scene at ``eta``, from the spectral solution. [Pa]
 
     ``nodes`` may pass node values already computed with ``n_modes`` modes (e.g. a
@@ -247,17 +257,19 @@ def sigma_phi_spectral(scene, eta, n_modes: int | None = None, nodes=None):
         Modes of the spectral solution (default 24). [-]
     nodes : ndarray, optional
         Node values computed with ``n_modes`` modes. [Pa]
+    out : ndarray, shape (n_arcs + 1, len(eta)), optional
+        C-contiguous array to write the result into. [Pa]
 
     Returns
     -------
     ndarray, shape (n_arcs + 1, len(eta))
-        Effective hoop stress. [Pa]
+        Effective hoop stress (``out`` if given). [Pa]
     """
     m = DEFAULT_MODES + max(4, DEFAULT_MODES // 2) if n_modes is None else int(n_modes)
     nodes = solve_nodes(scene, m) if nodes is None else nodes
     ops = horizontal_balance_operators(scene.family, scene.k_ratio, scene.gamma, scene.r,
                                        nodes.shape[1], eta)
-    return _applied(nodes, ops, "hoop")
+    return _applied(nodes, ops, "hoop", out)
 
 
 def sigma_phi_finite_difference(scene, eta, sigma):
@@ -292,7 +304,7 @@ def sigma_phi_finite_difference(scene, eta, sigma):
 
 
 # ---- closures --------------------------------------------------------------------------------
-def hoop_stress_equilibrium(scene, sigma_eff):
+def hoop_stress_equilibrium(scene, sigma_eff, geometry=None, out=None, inner=False):
     r"""Hoop stress from the horizontal (radial) balance, at every cell centre. [Pa, real]
 
     .. math:: \sigma_\phi = \sigma_{zz} + z\left(\partial_z\sigma_{zz} +
@@ -302,6 +314,8 @@ def hoop_stress_equilibrium(scene, sigma_eff):
     derivatives in the (label, eta) grid by second-order finite differences (also at the
     ends) and the chain rule. It is the equilibrium value the march does not use (the march is
     the vertical balance): a post-processed estimate, first-order accurate like the field.
+    Computed by blocks of arcs (each with the neighbours of its differences: the values of
+    one pass, without field-sized temporaries).
 
     Parameters
     ----------
@@ -309,43 +323,45 @@ def hoop_stress_equilibrium(scene, sigma_eff):
         An annular scene (insert, rat hole).
     sigma_eff : ndarray, shape (n_arcs + 1, n_cells)
         Effective radial stress at the cell centres. [Pa]
+    geometry : tuple of ndarray, optional
+        ``(theta, z, x)`` at the cell centres (``scene.family.theta`` and ``.points``), if
+        already computed. [rad], [m], [m]
+    out : ndarray, shape (n_arcs + 1, n_cells), optional
+        Array to write the result into. [Pa]
+    inner : bool, optional
+        Only the innermost cells (the first column), from the three innermost ones (its
+        differences): shape ``(n_arcs + 1,)``.
 
     Returns
     -------
     ndarray, shape (n_arcs + 1, n_cells)
-        The real hoop stress. [Pa]
+        The real hoop stress (``out`` if given). [Pa]
     """
-    fam = scene.family
-    t, eta = scene.r, scene.eta_centres
-    th = fam.theta(eta, t)
-    sR = sigma_eff
-    sT = scene.k_ratio * sigma_eff
-    st, ct = np.sin(th), np.cos(th)
-    # n = (sin th, s cos th) carries sigma_R, tangent (cos th, -s sin th) carries sigma_theta.
-    s_zz = sR * st * st + sT * ct * ct
-    s_zx = fam.s * (sR - sT) * st * ct
-    z, x = fam.points(t, eta)
-    z_t, x_t = np.gradient(z, t, axis=0, edge_order=2), np.gradient(x, t, axis=0, edge_order=2)
-    z_e, x_e = np.gradient(z, eta, axis=1, edge_order=2), np.gradient(x, eta, axis=1, edge_order=2)
-    jac = z_t * x_e - z_e * x_t
+    fam, t = scene.family, scene.r
+    eta, sigma = (scene.eta_centres[:3], sigma_eff[:, :3]) if inner else (scene.eta_centres,
+                                                                           sigma_eff)
+    th, z, x = (fam.theta(eta, t), *fam.points(t, eta)) if geometry is None else geometry
+    out = np.empty(sigma.shape) if out is None else out
+    d_t, d_eta = Differences(t), Differences(eta)
+    for i0, i1, lo, hi in d_t.blocks(ROWS_PER_BLOCK):
+        rows, own = slice(lo, hi), slice(i0 - lo, i1 - lo)
+        sR, sT = sigma[rows], scene.k_ratio * sigma[rows]
+        st, ct = np.sin(th[rows]), np.cos(th[rows])
+        # n = (sin th, s cos th) carries sigma_R, tangent (cos th, -s sin th) sigma_theta.
+        s_zz = sR * st * st + sT * ct * ct
+        s_zx = fam.s * (sR - sT) * st * ct
 
-    def d_dz(f):
-        """``df/dz`` on the (t, eta) grid by the chain rule [unit of f per m]."""
-        f_t, f_e = (
-            np.gradient(f, t, axis=0, edge_order=2),
-            np.gradient(f, eta, axis=1, edge_order=2),
-        )
-        return (f_t * x_e - f_e * x_t) / jac
+        def grad(f, lo=lo, i0=i0, i1=i1, own=own):  # d/dt and d/deta at the block's arcs
+            return d_t.rows(f, lo, i0, i1), d_eta.columns(f[own])
 
-    def d_dx(f):
-        """``df/dx`` on the (t, eta) grid by the chain rule [unit of f per m]."""
-        f_t, f_e = (
-            np.gradient(f, t, axis=0, edge_order=2),
-            np.gradient(f, eta, axis=1, edge_order=2),
-        )
-        return (-f_t * z_e + f_e * z_t) / jac
-
-    return s_zz + z * (d_dz(s_zz) + d_dx(s_zx)) - scene.T
+        (z_t, z_e), (x_t, x_e) = grad(z[rows]), grad(x[rows])
+        jac = z_t * x_e - z_e * x_t
+        (a_t, a_e), (c_t, c_e) = grad(s_zz), grad(s_zx)
+        # d(s_zz)/dz + d(s_zx)/dx by the chain rule
+        hoop = s_zz[own] + z[i0:i1] * ((a_t * x_e - a_e * x_t) / jac
+                                       + (-c_t * z_e + c_e * z_t) / jac)
+        np.subtract(hoop, scene.T, out=out[i0:i1])
+    return out[:, 0] if inner else out
 
 
 def haar_von_karman(sigma_R_eff, sigma_theta_eff, state: str):

@@ -226,7 +226,6 @@ def polygon_moment(zs, xs):
 # ---- families of the two case studies ----------------------------------------------------
 
 
-
 @dataclass(frozen=True)
 class CentredFamily:
     r"""A family of arcs centred on the axis: silo (vertical translates) or hopper (similar arcs).
@@ -348,7 +347,7 @@ class CentredFamily:
         r = np.asarray(r, dtype=float)
         return r.copy() if self.kind == SILO else r * math.cos(self.alpha)
 
-    def points(self, r, eta):
+    def points(self, r, eta, out=None):
         r"""Cartesian position ``(z, x)`` of the point ``eta`` of arc ``r``.
 
         .. math:: z = L\,q(\eta), \qquad x = x_w + s L\,c(\eta)
@@ -363,13 +362,15 @@ class CentredFamily:
         eta : float or array_like
             Normalised position along the arc, :math:`\eta = \theta/\theta_w` in [0, 1]:
             0 on the axis, 1 at the wall. [-]
+        out : tuple of two ndarray, optional
+            Arrays of the shape of the result to write ``z`` and ``x`` into. [m]
 
         Returns
         -------
         z, x : numpy.ndarray
             Horizontal distance from the axis and height above the base (silo) or apex
             (hopper), shape ``(n, k)`` for ``r`` of shape ``(n,)`` and ``eta`` of shape
-            ``(k,)``, the shape of ``eta`` for a scalar ``r``. [m]
+            ``(k,)``, the shape of ``eta`` for a scalar ``r`` (``out`` if given). [m]
 
         Examples
         --------
@@ -378,11 +379,16 @@ class CentredFamily:
         >>> z.shape, [round(float(v), 6) for v in x[1]]
         ((2, 2), [2.168823, 1.732051])
         """
+        z, x = (None, None) if out is None else out
+        z = self._z(r, eta, z)
         r = np.asarray(r, dtype=float)[..., None] if np.ndim(r) else float(r)
-        L = self.scale(r)
-        z = L * _sin_ratio(eta, self.theta_w)
-        x = self.wall_height(r) + self.s * L * _cos_ratio(eta, self.theta_w)
-        return z, x
+        x = np.multiply(self.s * self.scale(r), _cos_ratio(eta, self.theta_w), out=x)
+        return z, np.add(self.wall_height(r), x, out=None if out is None else x)
+
+    def _z(self, r, eta, out=None):
+        """``z`` of :meth:`points` alone."""
+        r = np.asarray(r, dtype=float)[..., None] if np.ndim(r) else float(r)
+        return np.multiply(self.scale(r), _sin_ratio(eta, self.theta_w), out=out)
 
     def theta(self, eta):
         r"""Angle of the arc normal to the vertical at the point ``eta``.
@@ -540,8 +546,7 @@ class CentredFamily:
             ``w b_hat``, shaped as in :meth:`points`. [-] in 2D, [m] in 3D (per radian of
             azimuth).
         """
-        b2 = self.flux_coefficient_2d(eta, k_ratio)
-        z, _ = self.points(r, eta)
+        z, b2 = self._z(r, eta), self.flux_coefficient_2d(eta, k_ratio)
         return (z if self.axisymmetric else np.ones_like(z)) * b2
 
     def projected_area(self, r, eta_faces):
@@ -573,10 +578,8 @@ class CentredFamily:
         >>> round(float(fam.projected_area(2.0, np.linspace(0.0, 1.0, 5)).sum()), 12)   # = b
         1.5
         """
-        z, _ = self.points(r, eta_faces)
-        if self.axisymmetric:
-            z = 0.5 * z * z
-        return np.diff(z, axis=-1)
+        z = self._z(r, eta_faces)
+        return np.diff(np.multiply(0.5 * z, z, out=z) if self.axisymmetric else z, axis=-1)
 
     def _unit_fan(self, eta_faces):
         """Area and first moment of the fan cells from the apex to the arc ``r = 1`` (hopper)."""

@@ -214,7 +214,7 @@ def solve_accurate_result(scene: Scene, n_modes: int | None = None) -> Result:
     sol = solve_accurate(scene, n_modes=n_modes)
     check_stresses(scene, "accurate", [sol["sigma"], sol["wall"], sol["axis"]])
     A = scene.family.projected_area(scene.r, scene.eta_faces)
-    force = np.sum(A * sol["sigma"], axis=1)  # midpoint rule: for reference only
+    force = np.sum(np.multiply(A, sol["sigma"], out=A), axis=1)  # midpoint rule: for reference
     meta = {
         "method": "accurate",
         "n_modes": sol["n_modes"],
@@ -222,13 +222,16 @@ def solve_accurate_result(scene: Scene, n_modes: int | None = None) -> Result:
         **apex_meta(scene),
     }
 
+    def sigma_phi(out):  # the real hoop stress, computed in the table's column
+        sigma_phi_spectral(scene, scene.eta_centres, sol["n_modes"], nodes=sol["nodes"], out=out)
+        out -= scene.T
+
     def make_field():  # on first access of Result.field (psarc.result.Lazy)
         if scene.family.axisymmetric:  # hoop stress, horizontal balance (docs/theory-3d.md 1)
-            extra = {"sigma_phi_Pa": sigma_phi_spectral(scene, scene.eta_centres, sol["n_modes"],
-                                                        nodes=sol["nodes"]) - scene.T}
+            extra = {"sigma_phi_Pa": sigma_phi}
         else:  # the plane-strain model's horizontal-balance residual (docs/theory-3d.md 1.7a)
-            extra = {"horizontal_residual_Pa_m": horizontal_residual_spectral(
-                scene, scene.eta_centres, sol["n_modes"], nodes=sol["nodes"])}
+            extra = {"horizontal_residual_Pa_m": lambda out: horizontal_residual_spectral(
+                scene, scene.eta_centres, sol["n_modes"], nodes=sol["nodes"], out=out)}
         return field_table(scene, scene.eta_centres, sol["sigma"], extra)
 
     return Result(case=scene.case, wall=wall_table(scene, sol["wall"], sol["axis"], force),
@@ -316,7 +319,7 @@ def solve_annular_accurate(scene: Scene, n_modes: int | None = None) -> Result:
     # local: each end stress against itself, where the field spans decades
     check_estimate(scene, "accurate", "local error estimate", sol["local_error_estimate"])
     A = scene.family.projected_area(scene.r, scene.eta_faces)
-    force = np.sum(A * sol["sigma"], axis=1)
+    force = np.sum(np.multiply(A, sol["sigma"], out=A), axis=1)
     meta = {"method": "accurate", "solver": "characteristics", "n_modes": sol["n_modes"],
             "error_estimate": sol["error_estimate"],
             "field_error_estimate": sol["field_error_estimate"], "pieces": _pieces(scene)}
