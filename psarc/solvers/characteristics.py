@@ -44,9 +44,11 @@ import math
 import numpy as np
 
 from ..annular_arcs import LINE
+from ..geometry import HOPPER, centred_family
 from ..params import resolutions
-from .chebyshev import barycentric, second_kind, unit_first_kind
-from .tracing import RTOL, ArcTable, ConeTop, Corner, Tracer, _is_axis, rates
+from .chebyshev import barycentric, interpolate_even, second_kind, unit_first_kind
+from .spectral import solve_nodes
+from .tracing import RTOL, ArcTable, Corner, Tracer, _is_axis, rates
 
 __all__ = ["solve_characteristics", "field_values", "regions", "Region", "Nodes", "ArcTable",
            "ConeTop", "Corner", "Tracer", "rates", "RTOL"]
@@ -57,6 +59,68 @@ MAX_SPLITS = 6       # at most 6 halvings (1/64 of a region)
 FIELD_NODES = 32     # field: at most 32 x 32 points per region (its own estimate in the result)
 ODE_ERROR_FACTOR = 2.0  # integration error <= 2 RTOL of the largest wall stress (measured 1.7)
 AXIS_ETA = 1e-7      # inner end of an axis piece (z = 0 is singular; sigma is even in z: O(eta^2))
+
+
+class ConeTop:
+    """Above an insert's apex (the ``axis`` piece) the arcs are the plain cone's (centred, similar
+    about the hopper apex): its spectral solver (:mod:`psarc.accurate`, error ~1e-14) gives the
+    stress there, and on the piece's lowest arc, where the characteristics traced up from
+    below stop (docs/theory-insert.md I-11)."""
+
+    def __init__(self, scene, m: int = 24):
+        import dataclasses
+
+        fam = scene.family
+        self.piece = axis = fam.pieces[0]
+        cone = centred_family(HOPPER, alpha_rad=fam.alpha, beta_rad=scene.beta, state=scene.state,
+                              axisymmetric=True)
+        if abs(cone.theta_w - fam.theta_w) > 1e-12:
+            raise ValueError("the axis piece of the insert family is not the plain cone's arcs")
+        t = np.asarray(scene.r, dtype=float)
+        self.rows = t >= axis.t_lo - 1e-12 * max(1.0, abs(axis.t_lo))
+        labels = np.concatenate([t[self.rows], [axis.t_lo]]) - axis.shift
+        sc = dataclasses.replace(scene, case="cone3d", family=cone, r=labels)
+        self._interp = interpolate_even
+        while True:   # more modes until the two resolutions agree (steep cones need them)
+            self.m1, self.m2 = m, m + max(4, m // 2)
+            self.coarse, self.fine = solve_nodes(sc, self.m1), solve_nodes(sc, self.m2)
+            w1, w2 = self.at_rows(np.array([1.0]), fine=False), self.at_rows(np.array([1.0]))
+            if np.max(np.abs(w1 - w2)) <= 1e-11 * np.max(np.abs(w2)) or m >= 96:
+                break
+            m = self.m2
+
+    def at_rows(self, eta, fine=True):
+        """Stress at ``eta`` on the scene's arcs of the axis piece.
+
+        Parameters
+        ----------
+        eta : array_like
+            Positions along the arcs. [-]
+        fine : bool, optional
+            The finer of the two resolutions (default), else the coarser.
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape ``(rows, eta)``. [Pa]
+        """
+        nodes, m = (self.fine, self.m2) if fine else (self.coarse, self.m1)
+        return self._interp(nodes[:-1], m, np.asarray(eta, dtype=float))
+
+    def bottom(self, eta):
+        """Stress on the lowest arc of the axis piece at ``eta``.
+
+        Parameters
+        ----------
+        eta : array_like
+            Positions along the arc. [-]
+
+        Returns
+        -------
+        numpy.ndarray
+            The stress (finer resolution). [Pa]
+        """
+        return self._interp(self.fine[-1], self.m2, np.asarray(eta, dtype=float))
 
 
 class Region:

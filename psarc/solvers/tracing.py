@@ -1,12 +1,14 @@
 """Tracing the characteristics of an annular family (docs/theory-insert.md I-12).
 
 Along ``d eta / dt = b / a`` the conservation law of an annular family is the ordinary
-differential equation ``d sigma / dt = -P sigma - Q`` (:func:`rates`); :class:`Tracer`
-integrates it with scipy's DOP853 on all characteristics of a piece at once and carries
-``ln G`` and ``J = I / G``. :class:`ArcTable` holds the arc parameters and their
-t-derivatives of every inner-boundary piece, :class:`ConeTop` the plain cone's spectral
-solution above an insert's apex, :class:`Corner` the characteristic from a rat hole's top
-corner. The adaptive regions that use them are in :mod:`psarc.solvers.characteristics`.
+differential equation ``d sigma / dt = -P sigma - Q`` (:func:`rates`; :func:`line_rates` and
+:func:`pencil_arcs` on the two kinds of piece); :class:`Tracer` integrates it on all
+characteristics of a piece at once, each with its own step size (:func:`dop853`: scipy's DOP853
+applied to every characteristic on its own), and carries ``ln G`` and ``J = I / G``.
+:class:`ArcTable` holds the arc parameters and their t-derivatives of every inner-boundary
+piece, :class:`Corner` the characteristic from a rat hole's top corner. The adaptive regions
+that use them, and the plain cone's solution above an insert's apex, are in
+:mod:`psarc.solvers.characteristics`.
 """
 from __future__ import annotations
 
@@ -16,9 +18,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..annular_arcs import LINE, solve_arcs, unit_normal
-from ..geometry import HOPPER, centred_family
-from .chebyshev import interpolate_even
-from .spectral import solve_nodes
+from .chebyshev import dop853
 
 RTOL = 1e-9          # DOP853 relative tolerance along the characteristics
 #: Budget of rate evaluations of one solve (the defaults use about 500, an insert nearly
@@ -79,22 +79,83 @@ class ArcTable:
             dt = t - t0
             p = (p0[0] + dp[0] * dt, p0[1] + dp[1] * dt, p0[2] + dp[2] * dt, float(p0[3]))
             return p, tuple(float(x) for x in dp)
-        _, W, a0, d, t_hi, Dn_t = tab     # a0 = Q_0 - W; Dn_t = dD/dt . n_w = -d . n_w
-        s = self.family.s
+        (zc, _, R, tha), dp = pencil_arcs(*self.pencil_d(j, tab[4] - t, 0.0), self.pencil_c(j))
+        return (zc, tab[1][1] - R * float(self.n_w[1]), R, tha), dp
+
+    def pencil_d(self, j, l0, l1):
+        """``D = Q - W`` and its products ``D.n_w``, ``D.d``, ``n_w x D`` on pencil ``j`` at
+        ``l = t_hi - t = l0 + l1 u`` (``u`` a variable): each as the pair ``(A, B)`` of
+        ``A + B u`` (all affine in ``l``), or as values if ``l1`` is 0.
+
+        Parameters
+        ----------
+        j : int
+            Piece index (a pencil).
+        l0, l1 : float or numpy.ndarray
+            ``l = t_hi - t`` at ``u = 0`` and its rate. [m]
+
+        Returns
+        -------
+        tuple of 5 (A, B) pairs or 5 arrays
+            ``D_z, D_x, D.n_w, D.d, n_w1 D_z - n_w0 D_x``. [m]
+        """
+        _, W, a0, d, t_hi, Dn_t = self.tables[j]
+        (n0, n1), (d0, d1) = self.n_w, d
+        out = []
+        for cz, cx in ((1.0, 0.0), (0.0, 1.0), (n0, n1), (d0, d1), (n1, -n0)):
+            base, rate = cz * a0[0] + cx * a0[1], cz * d0 + cx * d1
+            out.append((base + l0 * rate, l1 * rate) if np.ndim(l1) or l1 else base + l0 * rate)
+        return out
+
+    def pencil_c(self, j):
+        """Constants of :func:`pencil_arcs` on pencil ``j``.
+
+        Parameters
+        ----------
+        j : int
+            Piece index (a pencil).
+
+        Returns
+        -------
+        tuple of 7 float
+            The argument ``c`` of :func:`pencil_arcs`.
+        """
+        _, W, a0, d, t_hi, Dn_t = self.tables[j]
         (n0, n1), (d0, d1) = (float(x) for x in self.n_w), (float(x) for x in d)
-        l = t_hi - t
-        Dz, Dx = float(a0[0]) + l * d0, float(a0[1]) + l * d1
-        DD, Dn = Dz * Dz + Dx * Dx, Dz * n0 + Dx * n1
-        R = -DD / (2.0 * Dn)
-        # d/dt: D_t = -d, so DD_t = -2 D.d and R_t = -(DD_t Dn - DD Dn_t) / (2 Dn^2)
-        R_t = ((Dz * d0 + Dx * d1) - R * Dn_t) / Dn
-        inv = 1.0 / R
-        uz, ux = Dz * inv + n0, Dx * inv + n1          # n(theta_a) = (sin, s cos)
-        Rr = R_t * inv
-        uz_t, ux_t = -(d0 + Dz * Rr) * inv, -(d1 + Dx * Rr) * inv
-        tha = np.arctan2(uz, s * ux)
-        tha_t = s * (ux * uz_t - uz * ux_t)
-        return (W[0] - R * n0, W[1] - R * n1, R, tha), (-R_t * n0, -R_t * n1, R_t, tha_t)
+        return (n0, n1, self.family.s, float(W[0]), Dn_t, float(a0[1] * d0 - a0[0] * d1),
+                n1 * d0 - n0 * d1)
+
+
+def pencil_arcs(Dz, Dx, Dn, Dd, E, c):
+    r"""Arc parameters and their t-derivatives on a pencil (:class:`ArcTable`) from
+    ``D = Q - W``: ``R = -|D|^2 / (2 D.n_w)``, ``R_t = (D.d - R D_t.n_w) / (D.n_w)``,
+    ``theta_a`` the angle of ``u = D / R + n_w``, and (``u_t = -(d + D R_t / R) / R``; the terms
+    of ``u x D`` in ``D / R`` cancel, and ``D x d`` is constant along the pencil)
+    ``theta_a' = -s ((D_x d_z - D_z d_x) / R + n_w x d + (R_t / R) (n_w x D)) / R``.
+
+    Parameters
+    ----------
+    Dz, Dx, Dn, Dd, E : float or numpy.ndarray
+        ``D_z``, ``D_x``, ``D.n_w``, ``D.d`` and ``n_w1 D_z - n_w0 D_x`` (``d`` the direction
+        of the inner line). [m]
+    c : tuple of 7 float
+        ``(n_w0, n_w1, s, W_z, D_t.n_w, D_x d_z - D_z d_x, n_w1 d_z - n_w0 d_x)`` [-, -, -, m,
+        -, m, -].
+
+    Returns
+    -------
+    p, dp : tuple of 4
+        ``(z_c, None, R, theta_a)`` [m, -, m, rad] and ``(z_c', x_c', R', theta_a')`` [-, -,
+        -, rad/m] (``x_c`` is not needed by :func:`rates`).
+    """
+    n0, n1, s, W0, Dn_t, c1, c2 = c
+    iDn = 1.0 / Dn
+    R = (Dz * Dz + Dx * Dx) * (-0.5 * iDn)
+    R_t = (Dd - R * Dn_t) * iDn
+    inv = 1.0 / R
+    tha = np.arctan2(Dz * inv + n0, (Dx * inv + n1) * s)
+    tha_t = ((inv * c1 + c2) + (R_t * inv) * E) * (-s * inv)
+    return (W0 - R * n0, None, R, tha), (-R_t * n0, -R_t * n1, R_t, tha_t)
 
 
 def rates(p, dp, eta, s: int, theta_w: float, k_ratio: float, gamma: float, line: bool = False):
@@ -135,109 +196,81 @@ def rates(p, dp, eta, s: int, theta_w: float, k_ratio: float, gamma: float, line
     zc, _, R, tha = p
     zc_t, xc_t, R_t, tha_t = dp
     turn = theta_w - tha
-    th = tha + np.asarray(eta, dtype=float) * turn
+    if line:
+        return line_rates(zc, R, eta, (tha, turn, zc_t, s * xc_t, R_t, k_ratio, gamma * s))
+    eta = np.asarray(eta, dtype=float)
+    th = eta * turn + tha
     st, ct = np.sin(th), np.cos(th)
     # h = cos x_t + s sin z_t = s (w1 + R_t) and m = m0 + R theta_t (the theta_t terms of h and
     # the R_t terms of m cancel), w1 = sin zc_t + s cos xc_t, m0 = cos zc_t - s sin xc_t;
     # h_eta = s Dtheta m0 and m_eta = -Dtheta w1 - R theta_a'
-    w1 = st * zc_t + ct * (s * xc_t)
+    sx = s * xc_t
+    w1 = st * zc_t + ct * sx
     g = w1 + R_t                                 # h = s g
-    m0 = ct * zc_t - st * (s * xc_t)
+    m0 = ct * zc_t - st * sx
     k = k_ratio
     Rct = R * ct
-    a_over_z = Rct * turn                        # a = z R Dtheta cos(theta)
-    z = zc + R * st
-    if line:
-        m = m0
-        z_t = zc_t + R_t * st
-        b_hat_e = -turn * ((k - 1.0) * st * m0 + ct * (k * g - w1))
-        a_t_rel = z_t / z + R_t / R               # a_t / a
-    else:
-        th_t = tha_t * (1.0 - np.asarray(eta, dtype=float))
-        m = m0 + R * th_t
-        z_t = zc_t + R_t * st + Rct * th_t
-        b_hat_e = -(turn * (k * (st * m0 + ct * g) - ct * w1 - st * m) - Rct * tha_t)
-        a_t_rel = z_t / z + R_t / R - tha_t / turn - st * th_t / ct
-    b_hat = -(k * st * g + ct * m)
-    vel = b_hat / a_over_z                       # b / a, z cancelled
+    th_t = tha_t - tha_t * eta
+    m = m0 + R * th_t
+    z_t = (zc_t + R_t * st) + Rct * th_t
+    kst = k * st
+    # b_hat = -nb, b_hat_eta = Rct theta_a' - Dtheta (k (st m0 + ct g) - ct w1 - st m)
+    nb = kst * g + ct * m
+    b_hat_e = Rct * tha_t - turn * ((kst * m0 + ct * (k * g - w1)) - st * m)
+    inv_a = 1.0 / (Rct * turn)                   # z / a, a = z R Dtheta cos(theta)
+    vel = -nb * inv_a                            # b / a, z cancelled
     # P = a_t / a + (z_eta b_hat + z b_hat_eta) / a, z_eta = R cos(theta) Dtheta
-    P = a_t_rel + b_hat / z + b_hat_e / a_over_z
-    Q = (gamma * s) * g / ct                     # q / a = gamma h / cos(theta)
+    P = ((z_t - nb) / (zc + R * st) + R_t / R) - (tha_t / turn + st * th_t / ct) + b_hat_e * inv_a
+    Q = ((gamma * s) / ct) * g                   # q / a = gamma h / cos(theta)
     return vel, P, Q
 
 
-def _derivative(n, dt_dtau, vel, P, Q, J):
-    """``dt/dtau (vel, P, Q - P J)`` in one new array (scipy keeps each one)."""
-    out = np.empty(3 * n)
-    np.multiply(dt_dtau, vel, out=out[:n])
-    np.multiply(dt_dtau, P, out=out[n:2 * n])
-    q = out[2 * n:]
+def line_rates(zc, R, eta, c):
+    """:func:`rates` on a line piece (``theta_a`` fixed, ``dp`` constant), in fewer operations:
+    ``b_hat = -nb`` with ``nb = k sin(theta) g + cos(theta) m0``, ``b_hat_eta = -Dtheta X`` with
+    ``X = (k - 1) sin(theta) m0 + cos(theta) (k g - w1)``, so that ``Dtheta`` cancels in
+    ``b_eta / a`` and ``P = (z_t - nb) / z + R_t / R - X / (R cos(theta))``.
+
+    Parameters
+    ----------
+    zc, R : float or numpy.ndarray
+        Arc parameters ``z_c`` and ``R``. [m]
+    eta : float or numpy.ndarray
+        Position along the arc (not clipped here). [-]
+    c : tuple of 7 float
+        ``(theta_a, Dtheta, z_c', s x_c', R', k, gamma s)``: [rad], [rad], [-], [-], [-], [-],
+        [N/m3].
+
+    Returns
+    -------
+    vel, P, Q : numpy.ndarray
+        ``b/a`` [1/m], ``P`` [1/m], ``Q`` [Pa/m].
+    """
+    tha, turn, zc_t, sx, R_t, k, gs = c
+    th = eta * turn + tha
+    st, ct = np.sin(th), np.cos(th)
+    w1 = zc_t * st + sx * ct
+    m0 = zc_t * ct - sx * st
+    g = w1 + R_t
+    kg = k * g
+    nb = st * kg + ct * m0
+    X = (kg - w1) * ct + ((k - 1.0) * st) * m0
+    inv = 1.0 / (R * ct)
+    vel = (nb * inv) * (-1.0 / turn)
+    P = (R_t * st + (zc_t - nb)) / (R * st + zc) + (R_t / R - X * inv)
+    return vel, P, (gs / ct) * g
+
+
+def _derivative(dt_dtau, vel, P, Q, J):
+    """``dt/dtau (vel, P, Q - P J)`` as one new ``(3, n)`` array."""
+    out = np.empty((3, J.size))
+    np.multiply(dt_dtau, vel, out=out[0])
+    np.multiply(dt_dtau, P, out=out[1])
+    q = out[2]
     np.multiply(P, J, out=q)
     np.subtract(Q, q, out=q)
     q *= dt_dtau
     return out
-
-
-class ConeTop:
-    """Above an insert's apex (the ``axis`` piece) the arcs are the plain cone's (centred, similar
-    about the hopper apex): its spectral solver (:mod:`psarc.accurate`, error ~1e-14) gives the
-    stress there, and on the piece's lowest arc, where the characteristics traced up from
-    below stop (docs/theory-insert.md I-11)."""
-
-    def __init__(self, scene, m: int = 24):
-        import dataclasses
-
-        fam = scene.family
-        self.piece = axis = fam.pieces[0]
-        cone = centred_family(HOPPER, alpha_rad=fam.alpha, beta_rad=scene.beta, state=scene.state,
-                              axisymmetric=True)
-        if abs(cone.theta_w - fam.theta_w) > 1e-12:
-            raise ValueError("the axis piece of the insert family is not the plain cone's arcs")
-        t = np.asarray(scene.r, dtype=float)
-        self.rows = t >= axis.t_lo - 1e-12 * max(1.0, abs(axis.t_lo))
-        labels = np.concatenate([t[self.rows], [axis.t_lo]]) - axis.shift
-        sc = dataclasses.replace(scene, case="cone3d", family=cone, r=labels)
-        self._interp = interpolate_even
-        while True:   # more modes until the two resolutions agree (steep cones need them)
-            self.m1, self.m2 = m, m + max(4, m // 2)
-            self.coarse, self.fine = solve_nodes(sc, self.m1), solve_nodes(sc, self.m2)
-            w1, w2 = self.at_rows(np.array([1.0]), fine=False), self.at_rows(np.array([1.0]))
-            if np.max(np.abs(w1 - w2)) <= 1e-11 * np.max(np.abs(w2)) or m >= 96:
-                break
-            m = self.m2
-
-    def at_rows(self, eta, fine=True):
-        """Stress at ``eta`` on the scene's arcs of the axis piece.
-
-        Parameters
-        ----------
-        eta : array_like
-            Positions along the arcs. [-]
-        fine : bool, optional
-            The finer of the two resolutions (default), else the coarser.
-
-        Returns
-        -------
-        numpy.ndarray
-            Shape ``(rows, eta)``. [Pa]
-        """
-        nodes, m = (self.fine, self.m2) if fine else (self.coarse, self.m1)
-        return self._interp(nodes[:-1], m, np.asarray(eta, dtype=float))
-
-    def bottom(self, eta):
-        """Stress on the lowest arc of the axis piece at ``eta``.
-
-        Parameters
-        ----------
-        eta : array_like
-            Positions along the arc. [-]
-
-        Returns
-        -------
-        numpy.ndarray
-            The stress (finer resolution). [Pa]
-        """
-        return self._interp(self.fine[-1], self.m2, np.asarray(eta, dtype=float))
 
 
 class Tracer:
@@ -256,30 +289,35 @@ class Tracer:
         )
         self.n_evals = 0
 
-    def _rates(self, j, t, eta):
-        p, dp = self.table(j, t)
+    def _count(self):
         self.n_evals += 1
         if self.n_evals > MAX_EVALS:
             raise ValueError(
                 f"the method of characteristics exceeded its budget of {MAX_EVALS} rate "
                 "evaluations (a stress field too steep to resolve): use method='explicit', a "
                 "larger apex_cutoff or outlet, or a less extreme material")
-        return rates(
-            p, dp, np.clip(eta, 1e-12, 1.0), *self.args, line=self.fam.pieces[j].kind == LINE
-        )
 
-    def _integrate(self, fun, y0, n):
-        atol = np.concatenate(
-            [
-                np.full(n, self.rtol),
-                np.full(n, self.rtol),
-                np.full(n, self.rtol * self.stress_scale),
-            ]
-        )
-        sol = solve_ivp(fun, (0.0, 1.0), y0, method="DOP853", rtol=self.rtol, atol=atol)
-        if not sol.success:
-            raise ValueError(f"the characteristic solver failed: {sol.message}")
-        return sol.y[:, -1]
+    def _rates(self, j, t, eta):
+        self._count()
+        p, dp = self.table(j, t)
+        return rates(p, dp, np.minimum(np.maximum(eta, 1e-12), 1.0), *self.args,
+                     line=self.fam.pieces[j].kind == LINE)
+
+    def _line(self, j, ts):
+        """``z_c`` and ``R`` of line piece ``j`` as ``A + B u`` with ``u = t - ts``, and the
+        constants of :func:`line_rates`; None on a pencil."""
+        tab = self.table.tables[j]
+        if tab[0] != LINE:
+            return None
+        _, t_lo, p0, dp = tab
+        s, theta_w, k, gamma = self.args
+        c = (float(p0[3]), theta_w - float(p0[3]), float(dp[0]), s * float(dp[1]), float(dp[2]),
+             k, gamma * s)
+        return (p0[0] + dp[0] * (ts - t_lo), dp[0]), (p0[2] + dp[2] * (ts - t_lo), dp[2]), c
+
+    def _integrate(self, make, y0):
+        atol = np.array([self.rtol, self.rtol, self.rtol * self.stress_scale])
+        return dop853(make, y0, self.rtol, atol)
 
     def up_in_t(self, j, t0, t1, eta0, lnG0, J0):
         """Trace characteristics on piece ``j`` from labels ``t0`` up to ``t1`` (arrays), with
@@ -306,27 +344,48 @@ class Tracer:
         eta, lnG, J : numpy.ndarray
             At ``t1``: [-], [-], [Pa].
         """
-        n = t0.size
         ts = self.t_sing.get(j)
-        if ts is None:
-            dt = t1 - t0
+        u0 = t0 if ts is None else np.log(t0 - ts)
+        du = t1 - t0 if ts is None else np.log(t1 - ts) - u0
 
-            def label(tau):
-                return t0 + tau * dt, dt
-        else:
-            u0, du = np.log(t0 - ts), np.log(t1 - ts) - np.log(t0 - ts)
+        def make(idx):
+            at = self._along(j, ts, u0[idx], du[idx])
 
-            def label(tau):
+            def fun(tau, y):
+                dt_dtau, (vel, P, Q) = at(tau, np.minimum(np.maximum(y[0], 1e-12), 1.0))
+                return _derivative(dt_dtau, vel, P, Q, y[2])
+            return fun
+
+        return tuple(self._integrate(make, np.stack([eta0, lnG0, J0])))
+
+    def _along(self, j, ts, u0, du):
+        """``(tau, eta) -> (dt/dtau, rates)`` on piece ``j`` at ``t = u0 + tau du`` (or ``ts +
+        exp(u0 + tau du)``), with the per-characteristic constants prepared once: ``z_c`` and
+        ``R`` affine in ``t`` on a line, ``D = Q - W`` affine in ``t`` on a pencil."""
+        line = self._line(j, 0.0 if ts is None else ts)
+        if line is not None:
+            (za, zb), (ra, rb), c = line
+            if ts is None:
+                za, zb, ra, rb = za + zb * u0, zb * du, ra + rb * u0, rb * du
+
+            def at(tau, eta):
+                self._count()
+                if ts is None:
+                    return du, line_rates(za + tau * zb, ra + tau * rb, eta, c)
                 d = np.exp(u0 + tau * du)
-                return ts + d, d * du
+                return d * du, line_rates(za + zb * d, ra + rb * d, eta, c)
+        elif ts is None:    # l = t_hi - t = (t_hi - u0) - tau du
+            ab = self.table.pencil_d(j, self.table.tables[j][4] - u0, -du)
+            c = self.table.pencil_c(j)
 
-        def fun(tau, y):
-            t, dt_dtau = label(tau)
-            vel, P, Q = self._rates(j, t, y[:n])
-            return _derivative(n, dt_dtau, vel, P, Q, y[2 * n:])
-
-        y = self._integrate(fun, np.concatenate([eta0, lnG0, J0]), n)
-        return y[:n], y[n:2 * n], y[2 * n:]
+            def at(tau, eta):
+                self._count()
+                return du, rates(*pencil_arcs(*(A + tau * B for A, B in ab), c), eta, *self.args)
+        else:
+            def at(tau, eta):
+                d = np.exp(u0 + tau * du)
+                return d * du, self._rates(j, ts + d, eta)
+        return at
 
     def to_inner_in_eta(self, j, t0, eta0):
         """Trace characteristics on piece ``j`` from ``(t0, eta0)`` back to the inner end
@@ -351,18 +410,28 @@ class Tracer:
         ts = self.t_sing.get(j)
         ts = float(np.min(t0)) - 1.0 if ts is None else ts
 
-        def fun(tau, y):
-            u, J = y[:n], y[2 * n:]
-            d = np.exp(u)
-            eta = eta0 * (1.0 - tau)
-            vel, P, Q = self._rates(j, ts + d, eta)
-            dt_dtau = -eta0 / vel
-            out = _derivative(n, dt_dtau, d, P, Q, J)
-            np.divide(dt_dtau, d, out=out[:n])
-            return out
+        line = self._line(j, ts)
 
-        y = self._integrate(fun, np.concatenate([np.log(t0 - ts), np.zeros(n), np.zeros(n)]), n)
-        return ts + np.exp(y[:n]), y[n:2 * n], y[2 * n:]
+        def make(idx):
+            e0 = eta0[idx]
+
+            def fun(tau, y):
+                d = np.exp(y[0])
+                eta = np.maximum(e0 * (1.0 - tau), 1e-12)
+                if line is None:
+                    vel, P, Q = self._rates(j, ts + d, eta)
+                else:
+                    self._count()
+                    (za, zb), (ra, rb), c = line
+                    vel, P, Q = line_rates(za + zb * d, ra + rb * d, eta, c)
+                dt_dtau = -e0 / vel
+                out = _derivative(dt_dtau, d, P, Q, y[2])
+                np.divide(dt_dtau, d, out=out[0])
+                return out
+            return fun
+
+        y = self._integrate(make, np.stack([np.log(t0 - ts), np.zeros(n), np.zeros(n)]))
+        return ts + np.exp(y[0]), y[1], y[2]
 
     def piece_index(self, t):
         """Piece of every label (the lower piece at a shared end, as
