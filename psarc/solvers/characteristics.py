@@ -28,9 +28,10 @@ Ingredients:
 * the arc parameters ``(z_c, x_c, R, theta_a)`` and their t-derivatives in closed form on
   every inner-boundary piece (affine on a line; a pencil through one wall point);
 * ``b_eta`` differentiated analytically;
-* scipy's DOP853 (explicit Runge-Kutta of order 8, adaptive) on all characteristics of a
-  piece at once, in a normalised variable ``tau in [0, 1]``; a piece end restarts it because
-  the t-derivatives of the family jump there;
+* DOP853 (explicit Runge-Kutta of order 8, adaptive; scipy's method) on all characteristics
+  of a piece at once, each with its own step size and error norm, in a normalised variable
+  ``tau in [0, 1]``; a piece end restarts it because the t-derivatives of the family jump
+  there;
 * above an insert's apex, the plain cone's spectral solution (:class:`ConeTop`);
 * smooth regions (pieces, and the two sides of a rat hole's corner characteristic), halved
   until their wall and inner-end stresses, traced at Chebyshev points in ``t`` (or in
