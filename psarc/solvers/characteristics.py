@@ -353,8 +353,12 @@ class Nodes:
         inner_sigma : float or None
             Stress prescribed on the inner surface [Pa], or None.
         """
-        vals = tracer.stress(np.concatenate(self.t), np.concatenate(self.eta), inner_sigma,
-                             from_top=np.concatenate(self.top))
+        # each distinct point once (node sets share points: region ends, the two resolutions'
+        # end points, a piece's top arc and the next piece's bottom arc)
+        points = np.stack([np.concatenate(self.t), np.concatenate(self.eta),
+                           np.concatenate(self.top).astype(float)])
+        (t, eta, top), inv = np.unique(points, axis=1, return_inverse=True)
+        vals = tracer.stress(t, eta, inner_sigma, from_top=top > 0.0)[inv.ravel()]
         self.values = np.split(vals, np.cumsum(self.sizes)[:-1])
 
 

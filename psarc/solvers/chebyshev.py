@@ -14,8 +14,8 @@ paper): first kind :math:`w_k = (-1)^k \sin((2k+1)\pi/(2n))`, second kind
 
 The method of characteristics also integrates along its characteristics here
 (:func:`dop853`): scipy's DOP853 (Hairer, Norsett and Wanner 1993, sec. II.5; its tableau, initial
-step, error norm and step control) applied to many independent systems at once, each with its
-own step size.
+step, error norm and step control, with Gustafsson's predictive factor of Hairer's RADAU5 where
+it is smaller) applied to many independent systems at once, each with its own step size.
 
 References
 ----------
@@ -23,6 +23,8 @@ References
    46(3), 501-517 (2004).
 .. [2] E. Hairer, S. P. Norsett and G. Wanner, "Solving Ordinary Differential Equations I:
    Nonstiff Problems", 2nd ed., Springer (1993).
+.. [3] E. Hairer and G. Wanner, "Solving Ordinary Differential Equations II: Stiff and
+   Differential-Algebraic Problems", 2nd ed., Springer (1996).
 """
 from __future__ import annotations
 
@@ -298,7 +300,14 @@ def dop853(make, y0, rtol: float, atol):
     """Integrate ``n`` independent systems ``dy/dtau = f(tau, y)`` from ``tau = 0`` to 1, each
     with its own step size: scipy's DOP853 (its tableau, initial step, error norm and step
     control: ``solve_ivp(..., method="DOP853")``) applied to every system on its own, all
-    advanced together, a finished one dropped (docs/theory-insert.md I-12).
+    advanced together, a finished one dropped (docs/theory-insert.md I-11).
+
+    After two accepted steps the next step is the smaller of scipy's and Gustafsson's
+    predictive one (Hairer and Wanner 1996, sec. IV.8; their RADAU5),
+    ``h_n+1 = 0.9 h_n (h_n / h_n-1) (err_n-1 / err_n^2)^(1/8)`` with ``err_n-1 >= 0.01``: where
+    the error at a fixed step grows from step to step (a step that must shrink step by step)
+    it shrinks the step before it fails, instead of every other step failing. A step is
+    accepted, as in scipy, where its error norm is below 1.
 
     Parameters
     ----------
@@ -332,6 +341,8 @@ def dop853(make, y0, rtol: float, atol):
         h1 = np.where((d1 <= 1e-15) & (d2 <= 1e-15), np.maximum(1e-6, h0 * 1e-3),
                       (0.01 / np.maximum(d1, d2)) ** (1.0 / 8.0))
     h_abs = np.minimum(np.minimum(100.0 * h0, h1), 1.0)
+    buf = np.empty((_NS + 1) * k * n)
+    h_acc, e_acc = np.zeros(n), np.ones(n)   # the last accepted step and its error
     retry = None    # the systems whose last attempt was rejected (None: none)
     while True:
         min_step = 10.0 * np.spacing(tau)    # scipy's 10 |nextafter(t, inf) - t|, t >= 0
@@ -344,7 +355,7 @@ def dop853(make, y0, rtol: float, atol):
         t_new = np.minimum(tau + h_abs, 1.0)
         h = t_new - tau
         m = tau.size
-        K = np.empty((_NS + 1, k * m))
+        K = buf[:(_NS + 1) * k * m].reshape(_NS + 1, k * m)   # the stages
         K[0] = f.reshape(-1)
         for st in range(1, _NS):
             dy = (_A[st, :st] @ K[:st]).reshape(k, m)
@@ -369,9 +380,16 @@ def dop853(make, y0, rtol: float, atol):
         grow = np.minimum(10.0, fac)
         if retry is not None:
             grow = np.where(retry, np.minimum(1.0, grow), grow)
+        # Gustafsson's predictive factor after two accepted steps (as in Hairer's RADAU5), when
+        # smaller: an error growing from step to step shrinks the next step before it fails
+        with np.errstate(divide="ignore", invalid="ignore"):
+            pred = 0.9 * (h / h_acc) * (e_acc / (err * err)) ** (1.0 / 8.0)
+        grow = np.where(h_acc > 0.0, np.minimum(grow, np.clip(pred, 0.2, 10.0)), grow)
         if ok.all():
+            h_acc, e_acc = h, np.maximum(err, 1e-2)
             h_abs, tau, y, f, retry = h * grow, t_new, y_new, f_new, None
         else:
+            h_acc, e_acc = np.where(ok, h, h_acc), np.where(ok, np.maximum(err, 1e-2), e_acc)
             h_abs = h * np.where(ok, grow, np.fmax(0.2, fac))
             tau = np.where(ok, t_new, tau)
             y, f, retry = np.where(ok, y_new, y), np.where(ok, f_new, f), ~ok
@@ -382,5 +400,6 @@ def dop853(make, y0, rtol: float, atol):
             if not np.any(keep):
                 return out
             idx, tau, h_abs, y, f = idx[keep], tau[keep], h_abs[keep], y[:, keep], f[:, keep]
+            h_acc, e_acc = h_acc[keep], e_acc[keep]
             retry = None if retry is None else retry[keep]
             fun = make(idx)

@@ -153,7 +153,9 @@ def pencil_arcs(Dz, Dx, Dn, Dd, E, c):
     R = (Dz * Dz + Dx * Dx) * (-0.5 * iDn)
     R_t = (Dd - R * Dn_t) * iDn
     inv = 1.0 / R
-    tha = np.arctan2(Dz * inv + n0, (Dx * inv + n1) * s)
+    uz, cos_a = Dz * inv + n0, (Dx * inv + n1) * s    # u = (sin theta_a, s cos theta_a)
+    # arctan where cos(theta_a) > 0 (every arc of a silo), a third of arctan2's cost
+    tha = np.arctan(uz / cos_a) if np.all(cos_a > 0.0) else np.arctan2(uz, cos_a)
     tha_t = ((inv * c1 + c2) + (R_t * inv) * E) * (-s * inv)
     return (W0 - R * n0, None, R, tha), (-R_t * n0, -R_t * n1, R_t, tha_t)
 
@@ -414,6 +416,8 @@ class Tracer:
 
         def make(idx):
             e0 = eta0[idx]
+            ne0 = -e0
+            (za, zb), (ra, rb), c = line if line is not None else ((0.0, 0.0),) * 3
 
             def fun(tau, y):
                 d = np.exp(y[0])
@@ -422,11 +426,15 @@ class Tracer:
                     vel, P, Q = self._rates(j, ts + d, eta)
                 else:
                     self._count()
-                    (za, zb), (ra, rb), c = line
-                    vel, P, Q = line_rates(za + zb * d, ra + rb * d, eta, c)
-                dt_dtau = -e0 / vel
-                out = _derivative(dt_dtau, d, P, Q, y[2])
+                    vel, P, Q = line_rates(zb * d + za, rb * d + ra, eta, c)
+                dt_dtau = ne0 / vel
+                out = np.empty((3, e0.size))
                 np.divide(dt_dtau, d, out=out[0])
+                np.multiply(dt_dtau, P, out=out[1])
+                q = out[2]
+                np.multiply(P, y[2], out=q)
+                np.subtract(Q, q, out=q)
+                q *= dt_dtau
                 return out
             return fun
 
