@@ -367,22 +367,24 @@ class Tracer:
         line = self._line(j, 0.0 if ts is None else ts)
         if line is not None:
             (za, zb), (ra, rb), c = line
-            if ts is None:
-                za, zb, ra, rb = za + zb * u0, zb * du, ra + rb * u0, rb * du
+            if ts is None:   # rows z_c, R: A + tau B
+                A, B = np.stack([za + zb * u0, ra + rb * u0]), np.stack([zb * du, rb * du])
 
             def at(tau, eta):
                 self._count()
                 if ts is None:
-                    return du, line_rates(za + tau * zb, ra + tau * rb, eta, c)
+                    zc, R = A + tau * B
+                    return du, line_rates(zc, R, eta, c)
                 d = np.exp(u0 + tau * du)
                 return d * du, line_rates(za + zb * d, ra + rb * d, eta, c)
         elif ts is None:    # l = t_hi - t = (t_hi - u0) - tau du
             ab = self.table.pencil_d(j, self.table.tables[j][4] - u0, -du)
+            A, B = np.stack([a for a, _ in ab]), np.stack([b for _, b in ab])
             c = self.table.pencil_c(j)
 
             def at(tau, eta):
                 self._count()
-                return du, rates(*pencil_arcs(*(A + tau * B for A, B in ab), c), eta, *self.args)
+                return du, rates(*pencil_arcs(*(A + tau * B), c), eta, *self.args)
         else:
             def at(tau, eta):
                 d = np.exp(u0 + tau * du)
