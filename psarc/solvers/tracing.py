@@ -264,9 +264,9 @@ def line_rates(zc, R, eta, c):
     return vel, P, (gs / ct) * g
 
 
-def _derivative(dt_dtau, vel, P, Q, J):
-    """``dt/dtau (vel, P, Q - P J)`` as one new ``(3, n)`` array."""
-    out = np.empty((3, J.size))
+def _derivative(dt_dtau, vel, P, Q, J, out=None):
+    """``dt/dtau (vel, P, Q - P J)`` as one ``(3, n)`` array (new, or ``out``)."""
+    out = np.empty((3, J.size)) if out is None else out
     np.multiply(dt_dtau, vel, out=out[0])
     np.multiply(dt_dtau, P, out=out[1])
     q = out[2]
@@ -348,11 +348,11 @@ class Tracer:
             At ``t1``: [-], [-], [Pa].
         """
         ts = self.t_sing.get(j)
-        u0 = t0 if ts is None else np.log(t0 - ts)
-        du = t1 - t0 if ts is None else np.log(t1 - ts) - u0
+        if ts is not None:    # similar arcs (a line piece): in ln(t - ts)
+            return tuple(self._line_batch(j, [self._up_part(ts, t0, t1, eta0, lnG0, J0)]))
 
         def make(idx):
-            at = self._along(j, ts, u0[idx], du[idx])
+            at = self._along(j, t0[idx], t1[idx] - t0[idx])
 
             def fun(tau, y):
                 dt_dtau, (vel, P, Q) = at(tau, np.minimum(np.maximum(y[0], 1e-12), 1.0))
@@ -361,24 +361,20 @@ class Tracer:
 
         return tuple(self._integrate(make, np.stack([eta0, lnG0, J0])))
 
-    def _along(self, j, ts, u0, du):
-        """``(tau, eta) -> (dt/dtau, rates)`` on piece ``j`` at ``t = u0 + tau du`` (or ``ts +
-        exp(u0 + tau du)``), with the per-characteristic constants prepared once: ``z_c`` and
-        ``R`` affine in ``t`` on a line, ``D = Q - W`` affine in ``t`` on a pencil."""
-        line = self._line(j, 0.0 if ts is None else ts)
-        if line is not None:
+    def _along(self, j, u0, du):
+        """``(tau, eta) -> (dt/dtau, rates)`` on piece ``j`` at ``t = u0 + tau du``, with the
+        per-characteristic constants prepared once: ``z_c`` and ``R`` affine in ``t`` on a line,
+        ``D = Q - W`` affine in ``t`` on a pencil."""
+        line = self._line(j, 0.0)
+        if line is not None:    # rows z_c, R: A + tau B
             (za, zb), (ra, rb), c = line
-            if ts is None:   # rows z_c, R: A + tau B
-                A, B = np.stack([za + zb * u0, ra + rb * u0]), np.stack([zb * du, rb * du])
+            A, B = np.stack([za + zb * u0, ra + rb * u0]), np.stack([zb * du, rb * du])
 
             def at(tau, eta):
                 self._count()
-                if ts is None:
-                    zc, R = A + tau * B
-                    return du, line_rates(zc, R, eta, c)
-                d = np.exp(u0 + tau * du)
-                return d * du, line_rates(za + zb * d, ra + rb * d, eta, c)
-        elif ts is None:    # l = t_hi - t = (t_hi - u0) - tau du
+                zc, R = A + tau * B
+                return du, line_rates(zc, R, eta, c)
+        else:    # a pencil: l = t_hi - t = (t_hi - u0) - tau du
             ab = self.table.pencil_d(j, self.table.tables[j][4] - u0, -du)
             A, B = np.stack([a for a, _ in ab]), np.stack([b for _, b in ab])
             c = self.table.pencil_c(j)
@@ -386,10 +382,6 @@ class Tracer:
             def at(tau, eta):
                 self._count()
                 return du, rates(*pencil_arcs(*(A + tau * B), c), eta, *self.args)
-        else:
-            def at(tau, eta):
-                d = np.exp(u0 + tau * du)
-                return d * du, self._rates(j, ts + d, eta)
         return at
 
     def to_inner_in_eta(self, j, t0, eta0):
@@ -411,38 +403,72 @@ class Tracer:
         t, lnG, J : numpy.ndarray
             At ``eta = 0``: [m], [-], [Pa].
         """
-        n = t0.size
         ts = self.t_sing.get(j)
         ts = float(np.min(t0)) - 1.0 if ts is None else ts
+        if self.table.tables[j][0] != LINE:
+            raise ValueError("tracing to the inner end with eta as the variable needs a line piece")
+        y = self._line_batch(j, [self._inner_part(ts, t0, eta0)])
+        return ts + np.exp(y[0]), y[1], y[2]
 
-        line = self._line(j, ts)
-
-        def make(idx):
+    def _inner_part(self, ts, t0, eta0):
+        """Characteristics from ``(t0, eta0)`` to ``eta = 0`` for :meth:`_line_batch`: the
+        unknowns ``u = ln(t - ts)``, ``ln G``, ``J``; ``eta = eta0 (1 - tau)``."""
+        def part(idx):
             e0 = eta0[idx]
             ne0 = -e0
-            (za, zb), (ra, rb), c = line if line is not None else ((0.0, 0.0),) * 3
+
+            def ins(tau, y):
+                return np.exp(y[0]), np.maximum(e0 * (1.0 - tau), 1e-12)
+
+            def fin(d, vel, P, Q, y, out):
+                dt_dtau = ne0 / vel
+                _derivative(dt_dtau, vel, P, Q, y[2], out)
+                np.divide(dt_dtau, d, out=out[0])
+            return ins, fin
+        zero = np.zeros(t0.size)
+        return ts, np.stack([np.log(t0 - ts), zero, zero]), part
+
+    def _up_part(self, ts, t0, t1, eta0, lnG0, J0):
+        """Characteristics from ``t0`` up to ``t1`` for :meth:`_line_batch`, in ``ln(t - ts)``:
+        the unknowns ``eta``, ``ln G``, ``J``."""
+        u0 = np.log(t0 - ts)
+        du = np.log(t1 - ts) - u0
+
+        def part(idx):
+            b0, b1 = u0[idx], du[idx]
+
+            def ins(tau, y):
+                return np.exp(b0 + tau * b1), np.minimum(np.maximum(y[0], 1e-12), 1.0)
+
+            def fin(d, vel, P, Q, y, out):
+                _derivative(d * b1, vel, P, Q, y[2], out)
+            return ins, fin
+        return ts, np.stack([eta0, lnG0, J0]), part
+
+    def _line_batch(self, j, parts):
+        """Integrate sets of characteristics of line piece ``j`` (:meth:`_inner_part`,
+        :meth:`_up_part`, the same ``ts``) in one batch, one rate evaluation for all: each part
+        gives ``t - ts`` and ``eta`` of its characteristics and turns the rates into its
+        derivative. Returns the unknowns at ``tau = 1``, the parts' in turn."""
+        (za, zb), (ra, rb), c = self._line(j, parts[0][0])
+        ends = np.cumsum([0] + [y0.shape[1] for _, y0, _ in parts])
+
+        def make(idx):
+            cut = np.searchsorted(idx, ends)
+            subs = [(cut[i], cut[i + 1], part(idx[cut[i]:cut[i + 1]] - ends[i]))
+                    for i, (_, _, part) in enumerate(parts) if cut[i + 1] > cut[i]]
 
             def fun(tau, y):
-                d = np.exp(y[0])
-                eta = np.maximum(e0 * (1.0 - tau), 1e-12)
-                if line is None:
-                    vel, P, Q = self._rates(j, ts + d, eta)
-                else:
-                    self._count()
-                    vel, P, Q = line_rates(zb * d + za, rb * d + ra, eta, c)
-                dt_dtau = ne0 / vel
-                out = np.empty((3, e0.size))
-                np.divide(dt_dtau, d, out=out[0])
-                np.multiply(dt_dtau, P, out=out[1])
-                q = out[2]
-                np.multiply(P, y[2], out=q)
-                np.subtract(Q, q, out=q)
-                q *= dt_dtau
+                self._count()
+                got = [ins(tau[a:b], y[:, a:b]) for a, b, (ins, _) in subs]
+                d, eta = (np.concatenate(v) for v in zip(*got, strict=True))
+                vel, P, Q = line_rates(zb * d + za, rb * d + ra, eta, c)
+                out = np.empty(y.shape)
+                for a, b, (_, fin) in subs:
+                    fin(d[a:b], vel[a:b], P[a:b], Q[a:b], y[:, a:b], out[:, a:b])
                 return out
             return fun
-
-        y = self._integrate(make, np.stack([np.log(t0 - ts), np.zeros(n), np.zeros(n)]))
-        return ts + np.exp(y[0]), y[1], y[2]
+        return self._integrate(make, np.concatenate([y0 for _, y0, _ in parts], axis=1))
 
     def piece_index(self, t):
         """Piece of every label (the lower piece at a shared end, as
@@ -527,10 +553,23 @@ class Tracer:
             top = (t >= Corner(self).t_of_eta(eta) if from_top is None
                    else np.asarray(from_top, dtype=bool))
             below = np.nonzero(~top & (eta > 0.0))[0]
+            out[~top & (eta <= 0.0)] = inner_sigma
+            sel = np.nonzero(top)[0]
+            ts, piece = self.t_sing.get(0), self.fam.pieces[0]
+            if below.size and sel.size and ts is not None and len(self.fam.pieces) == 1 \
+                    and piece.kind == LINE and self.cone is None:
+                # both sets on the one piece in one batch (a rat hole): one rate evaluation
+                zero = np.zeros(sel.size)
+                y = self._line_batch(0, [self._inner_part(ts, t[below], eta[below]),
+                                         self._up_part(ts, t[sel], np.full(sel.size, piece.t_hi),
+                                                       eta[sel], zero, zero)])
+                k = below.size
+                out[below] = np.exp(y[1, :k]) * (inner_sigma + y[2, :k])
+                out[sel] = np.exp(y[1, k:]) * (self.scene.sigma_top_eff + y[2, k:])
+                return out
             if below.size:
                 _, lnG, J = self.to_inner_in_eta(0, t[below], eta[below])
                 out[below] = np.exp(lnG) * (inner_sigma + J)
-            out[~top & (eta <= 0.0)] = inner_sigma
         sel = np.nonzero(top)[0]
         if sel.size:
             eta_top, lnG, J = self.to_top(t[sel], eta[sel])
