@@ -22,7 +22,7 @@ from .chebyshev import dop853
 
 RTOL = 1e-9          # DOP853 relative tolerance along the characteristics
 #: Budget of rate evaluations of one solve, each an evaluation on all the characteristics still
-#: being traced (the defaults use about 450-550, an insert at 0.9999 of touching the wall
+#: being traced (the defaults use about 350-550, an insert at 0.9999 of touching the wall
 #: 3,700): a field too steep to resolve is refused in seconds instead of integrating for
 #: minutes (docs/robustness.md).
 MAX_EVALS = 6000
