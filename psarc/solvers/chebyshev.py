@@ -349,7 +349,7 @@ def dop853(make, y0, rtol: float, atol):
         if retry is None:
             h_abs = np.maximum(h_abs, min_step)
         else:
-            if np.any(retry & (h_abs < min_step)):
+            if (retry & (h_abs < min_step)).any():
                 raise ValueError(f"the characteristic solver failed: {_TOO_SMALL}")
             h_abs = np.where(retry, h_abs, np.maximum(h_abs, min_step))
         t_new = np.minimum(tau + h_abs, 1.0)
@@ -357,11 +357,13 @@ def dop853(make, y0, rtol: float, atol):
         m = tau.size
         K = buf[:(_NS + 1) * k * m].reshape(_NS + 1, k * m)   # the stages
         K[0] = f.reshape(-1)
+        at = np.multiply.outer(_C, h)
+        at += tau     # the stages' tau
         for st in range(1, _NS):
             dy = (_A[st, :st] @ K[:st]).reshape(k, m)
             dy *= h
             dy += y
-            K[st] = fun(_C[st] * h + tau, dy).reshape(-1)
+            K[st] = fun(at[st], dy).reshape(-1)
         y_new = (_B @ K[:_NS]).reshape(k, m)
         y_new *= h
         y_new += y
@@ -394,10 +396,10 @@ def dop853(make, y0, rtol: float, atol):
             tau = np.where(ok, t_new, tau)
             y, f, retry = np.where(ok, y_new, y), np.where(ok, f_new, f), ~ok
         done = tau >= 1.0
-        if np.any(done):
+        if done.any():
             out[:, idx[done]] = y[:, done]
             keep = ~done
-            if not np.any(keep):
+            if not keep.any():
                 return out
             idx, tau, h_abs, y, f = idx[keep], tau[keep], h_abs[keep], y[:, keep], f[:, keep]
             h_acc, e_acc = h_acc[keep], e_acc[keep]

@@ -156,9 +156,10 @@ def pencil_arcs(Dz, Dx, Dn, Dd, E, c):
     inv = 1.0 / R
     uz, cos_a = Dz * inv + n0, (Dx * inv + n1) * s    # u = (sin theta_a, s cos theta_a)
     # arctan where cos(theta_a) > 0 (every arc of a silo), a third of arctan2's cost
-    tha = np.arctan(uz / cos_a) if np.all(cos_a > 0.0) else np.arctan2(uz, cos_a)
+    tha = np.arctan(uz / cos_a) if (cos_a > 0.0).all() else np.arctan2(uz, cos_a)
     tha_t = ((inv * c1 + c2) + (R_t * inv) * E) * (-s * inv)
-    return (W0 - R * n0, None, R, tha), (-R_t * n0, -R_t * n1, R_t, tha_t)
+    nR_t = -R_t
+    return (W0 - R * n0, None, R, tha), (nR_t * n0, nR_t * n1, R_t, tha_t)
 
 
 def rates(p, dp, eta, s: int, theta_w: float, k_ratio: float, gamma: float, line: bool = False):
