@@ -355,11 +355,25 @@ class Nodes:
         """
         # each distinct point once (node sets share points: region ends, the two resolutions'
         # end points, a piece's top arc and the next piece's bottom arc)
-        points = np.stack([np.concatenate(self.t), np.concatenate(self.eta),
-                           np.concatenate(self.top).astype(float)])
-        (t, eta, top), inv = np.unique(points, axis=1, return_inverse=True)
-        vals = tracer.stress(t, eta, inner_sigma, from_top=top > 0.0)[inv.ravel()]
+        t, eta, top = (np.concatenate(v) for v in (self.t, self.eta, self.top))
+        first, inv = _distinct(t, eta, top)
+        vals = tracer.stress(t[first], eta[first], inner_sigma, from_top=top[first])[inv]
         self.values = np.split(vals, np.cumsum(self.sizes)[:-1])
+
+
+def _distinct(*keys):
+    """Indices of the distinct points of the arrays ``keys`` (one point per position), in the
+    lexicographic order of the keys (that of ``numpy.unique(..., axis=1)``, by a lexsort), and
+    the index of every point's distinct one."""
+    order = np.lexsort(keys[::-1])
+    new = np.zeros(order.size, dtype=bool)
+    new[:1] = True
+    for key in keys:
+        k = key[order]
+        new[1:] |= k[1:] != k[:-1]
+    inv = np.empty(order.size, dtype=np.intp)
+    inv[order] = np.cumsum(new) - 1
+    return order[new], inv
 
 
 def _inner_eta(tracer, j):

@@ -591,10 +591,26 @@ class Corner:
         ts = tracer.t_sing.get(0, piece.t_lo - (piece.t_hi - piece.t_lo))
         self.ts = ts
 
-        def fun(e, y):   # one equation: scalars (numpy's per-call cost exceeds the arithmetic)
-            d = math.exp(float(y[0]))
-            vel, _, _ = tracer._rates(0, ts + d, min(max(float(e), 1e-12), 1.0))
-            return np.array([1.0 / (float(vel) * d)])
+        line = tracer._line(0, ts)
+        if line is None:
+            def fun(e, y):   # one equation: scalars (numpy's per-call cost exceeds the arithmetic)
+                d = math.exp(float(y[0]))
+                vel, _, _ = tracer._rates(0, ts + d, min(max(float(e), 1e-12), 1.0))
+                return np.array([1.0 / (float(vel) * d)])
+        else:
+            (za, zb), (ra, rb), c = line
+            za, zb, ra, rb = float(za), float(zb), float(ra), float(rb)
+            tha, turn, zc_t, sx, R_t, k, _ = c
+
+            def fun(e, y):   # the speed of line_rates in math's scalars (numpy's per-call cost
+                tracer._count()   # exceeds the arithmetic of one equation)
+                d = math.exp(float(y[0]))
+                th = min(max(float(e), 1e-12), 1.0) * turn + tha
+                st, ct = math.sin(th), math.cos(th)
+                g = zc_t * st + sx * ct + R_t
+                nb = st * (k * g) + ct * (zc_t * ct - sx * st)
+                vel = (nb / ((rb * d + ra) * ct)) * (-1.0 / turn)
+                return np.array([1.0 / (vel * d)])
 
         def bottom(e, y):   # the last arc reached
             return y[0] - math.log(piece.t_lo - ts)
