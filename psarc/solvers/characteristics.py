@@ -483,7 +483,7 @@ def solve_characteristics(scene, n_modes: int | None = None, inner_sigma=None, e
     scale = max(float(np.max(np.abs(wall))), 1e-300)
     err = float(max(np.max(np.abs(wall - coarse)), np.max(np.abs(axis - axis_coarse))) / scale)
     # the two resolutions share the integrator's tolerance, so their difference misses its
-    # error: measured up to 1.7 rtol (docs/theory-insert.md I-11), hence a floor of 2 rtol
+    # error, hence a floor of 2 rtol, above it (tests/test_characteristics_dop853.py)
     err = max(err, ODE_ERROR_FACTOR * tracer.rtol)
     # local: each end stress against itself (floor: the scene's own stress scale), where the
     # field spans decades and the largest wall stress would hide an error near the top
