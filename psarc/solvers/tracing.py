@@ -26,9 +26,9 @@ RTOL = 1e-9          # DOP853 relative tolerance along the characteristics
 #: 3,700): a field too steep to resolve is refused in seconds instead of integrating for
 #: minutes (docs/robustness.md).
 MAX_EVALS = 6000
-#: ``delta |b/a|`` at the start of a characteristic traced in ``ln(t - t0 + delta)``: the
-#: distance in ``eta`` over which it first crosses the arcs (about the scale on which the rates
-#: vary across an arc) before its steps grow. [-]
+#: ``delta |b/a|`` at the start of a characteristic traced on a pencil in ``ln(t - t0 + delta)``:
+#: the distance in ``eta`` over which it first crosses the arcs (about the scale on which the
+#: rates vary across an arc) before its steps grow. [-]
 GRADING = 0.3
 
 
@@ -355,19 +355,18 @@ class Tracer:
         ts = self.t_sing.get(j)
         if ts is not None:    # similar arcs (a line piece): in ln(t - ts)
             return tuple(self._line_batch(j, [self._up_part(ts, t0, t1, eta0, lnG0, J0)]))
-        # each in ln(t - t0 + delta): the characteristics that start fast across the arcs (from
-        # the inner end, |b/a| up to 60/m) first cross the rates' scale across an arc in eta,
-        # taking dt ~ delta; there the steps are ~ t - t0 + delta, growing geometrically after
-        vel0 = self._rates(j, t0, eta0)[0]
         span = t1 - t0
-        delta = np.where(span > 0.0, np.minimum(GRADING / np.maximum(np.abs(vel0), 1e-300),
-                                                10.0 * span), 1.0)
-        b0 = np.log(delta)
-        b1 = np.log(span + delta) - b0
-        t_s = t0 - delta
+        delta = None
+        if self.table.tables[j][0] != LINE:
+            # a pencil: each in ln(t - t0 + delta), for those that start fast across the arcs
+            # (from the inner end, where b/a is largest) sweep through the rates' variation in
+            # eta within dt ~ delta before they turn along the arcs
+            vel0 = self._rates(j, t0, eta0)[0]
+            delta = np.where(span > 0.0, np.minimum(GRADING / np.maximum(np.abs(vel0), 1e-300),
+                                                    10.0 * span), 1.0)
 
         def make(idx):
-            at = self._along(j, t_s[idx], b0[idx], b1[idx])
+            at = self._along(j, t0[idx], span[idx], None if delta is None else delta[idx])
 
             def fun(tau, y):
                 dt_dtau, (vel, P, Q) = at(tau, np.minimum(np.maximum(y[0], 1e-12), 1.0))
@@ -376,23 +375,25 @@ class Tracer:
 
         return tuple(self._integrate(make, np.stack([eta0, lnG0, J0])))
 
-    def _along(self, j, t_s, b0, b1):
-        """``(tau, eta) -> (dt/dtau, rates)`` on piece ``j`` at ``t = t_s + exp(b0 + tau b1)``,
-        with the per-characteristic constants prepared once: ``z_c`` and ``R`` affine in ``t``
-        on a line, ``D = Q - W`` affine in ``t`` on a pencil, both as ``A + d B`` with
-        ``d = t - t_s``."""
+    def _along(self, j, t0, span, delta=None):
+        """``(tau, eta) -> (dt/dtau, rates)`` on piece ``j``, at ``t = t0 + tau span`` on a line
+        and ``t = t0 - delta + exp(b0 + tau b1)`` on a pencil (``b0 = ln(delta)``,
+        ``b1 = ln((span + delta) / delta)``), with the per-characteristic constants prepared
+        once: ``z_c`` and ``R`` affine in ``t`` on a line, ``D = Q - W`` affine in ``t`` on a
+        pencil."""
         line = self._line(j, 0.0)
-        if line is not None:    # rows z_c, R
+        if line is not None:    # rows z_c, R: A + tau B
             (za, zb), (ra, rb), c = line
-            A, B = np.stack([za + zb * t_s, ra + rb * t_s]), np.array([[zb], [rb]])
+            A, B = np.stack([za + zb * t0, ra + rb * t0]), np.stack([zb * span, rb * span])
 
             def at(tau, eta):
                 self._count()
-                d = np.exp(b0 + tau * b1)
-                zc, R = A + d * B
-                return d * b1, line_rates(zc, R, eta, c)
-        else:    # a pencil: l = t_hi - t = (t_hi - t_s) - d
-            ab = self.table.pencil_d(j, self.table.tables[j][4] - t_s, -1.0)
+                zc, R = A + tau * B
+                return span, line_rates(zc, R, eta, c)
+        else:    # a pencil: l = t_hi - t = (t_hi - t0 + delta) - d, d = exp(b0 + tau b1)
+            b0 = np.log(delta)
+            b1 = np.log(span + delta) - b0
+            ab = self.table.pencil_d(j, self.table.tables[j][4] - t0 + delta, -1.0)
             A, B = np.stack([a for a, _ in ab]), np.array([[b] for _, b in ab])
             c = self.table.pencil_c(j)
 
