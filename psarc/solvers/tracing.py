@@ -26,9 +26,8 @@ RTOL = 1e-9          # DOP853 relative tolerance along the characteristics
 #: 3,700): a field too steep to resolve is refused in seconds instead of integrating for
 #: minutes (docs/robustness.md).
 MAX_EVALS = 6000
-#: ``delta |b/a|`` at the start of a characteristic traced on a pencil in ``ln(t - t0 + delta)``:
-#: the distance in ``eta`` over which it first crosses the arcs (about the scale on which the
-#: rates vary across an arc) before its steps grow. [-]
+#: ``delta |b/a|`` at the start of a characteristic on a pencil, traced in ``ln(t - t0 + delta)``:
+#: the ``eta`` it first sweeps across the arcs in (docs/theory-insert.md I-11). [-]
 GRADING = 0.3
 
 
@@ -274,8 +273,7 @@ def _derivative(dt_dtau, vel, P, Q, J, out=None):
     out = np.empty((3, J.size)) if out is None else out
     np.multiply(dt_dtau, vel, out=out[0])
     np.multiply(dt_dtau, P, out=out[1])
-    q = out[2]
-    np.multiply(P, J, out=q)
+    q = np.multiply(P, J, out=out[2])
     np.subtract(Q, q, out=q)
     q *= dt_dtau
     return out
@@ -293,8 +291,8 @@ class Tracer:
         self.cone = None     # a ConeTop: the stress on the axis piece's lowest arc
         self.t_sing = {}  # piece -> label about which its arcs are similar (power laws there)
         self.stress_scale = (
-            abs(scene.sigma_top_eff) + scene.gamma * self.fam.pieces[0].t_hi + abs(scene.T)
-        )
+            abs(scene.sigma_top_eff) + scene.gamma * self.fam.pieces[0].t_hi + abs(scene.T))
+        self.atol = np.array([self.rtol, self.rtol, self.rtol * self.stress_scale])
         self.n_evals = 0
 
     def _count(self):
@@ -323,14 +321,10 @@ class Tracer:
              k, gamma * s)
         return (p0[0] + dp[0] * (ts - t_lo), dp[0]), (p0[2] + dp[2] * (ts - t_lo), dp[2]), c
 
-    def _integrate(self, make, y0):
-        atol = np.array([self.rtol, self.rtol, self.rtol * self.stress_scale])
-        return dop853(make, y0, self.rtol, atol)
-
     def up_in_t(self, j, t0, t1, eta0, lnG0, J0):
         """Trace characteristics on piece ``j`` from labels ``t0`` up to ``t1`` (arrays), with
         ``t`` as the variable (``ln(t - t_sing)`` towards a singular label, where the arcs are
-        similar and the paths follow power laws): returns ``eta, ln G, J`` at ``t1``.
+        similar; ``ln(t - t0 + delta)`` on a pencil, I-11): returns ``eta, ln G, J`` at ``t1``.
 
         ``ln G`` and ``J = I / G`` (``d ln G = P dt``, ``dJ = (Q - P J) dt``) instead of ``G``
         and ``I``: the amplification ``G`` can overflow on stiff inputs (phi near 90 deg) where
@@ -355,15 +349,10 @@ class Tracer:
         ts = self.t_sing.get(j)
         if ts is not None:    # similar arcs (a line piece): in ln(t - ts)
             return tuple(self._line_batch(j, [self._up_part(ts, t0, t1, eta0, lnG0, J0)]))
-        span = t1 - t0
-        delta = None
-        if self.table.tables[j][0] != LINE:
-            # a pencil: each in ln(t - t0 + delta), for those that start fast across the arcs
-            # (from the inner end, where b/a is largest) sweep through the rates' variation in
-            # eta within dt ~ delta before they turn along the arcs
-            vel0 = self._rates(j, t0, eta0)[0]
-            delta = np.where(span > 0.0, np.minimum(GRADING / np.maximum(np.abs(vel0), 1e-300),
-                                                    10.0 * span), 1.0)
+        span, delta = t1 - t0, None
+        if self.table.tables[j][0] != LINE:   # a pencil: each in ln(t - t0 + delta) (GRADING)
+            vel0 = np.maximum(np.abs(self._rates(j, t0, eta0)[0]), 1e-300)
+            delta = np.where(span > 0.0, np.minimum(GRADING / vel0, 10.0 * span), 1.0)
 
         def make(idx):
             at = self._along(j, t0[idx], span[idx], None if delta is None else delta[idx])
@@ -373,14 +362,11 @@ class Tracer:
                 return _derivative(dt_dtau, vel, P, Q, y[2])
             return fun
 
-        return tuple(self._integrate(make, np.stack([eta0, lnG0, J0])))
+        return tuple(dop853(make, np.stack([eta0, lnG0, J0]), self.rtol, self.atol))
 
     def _along(self, j, t0, span, delta=None):
-        """``(tau, eta) -> (dt/dtau, rates)`` on piece ``j``, at ``t = t0 + tau span`` on a line
-        and ``t = t0 - delta + exp(b0 + tau b1)`` on a pencil (``b0 = ln(delta)``,
-        ``b1 = ln((span + delta) / delta)``), with the per-characteristic constants prepared
-        once: ``z_c`` and ``R`` affine in ``t`` on a line, ``D = Q - W`` affine in ``t`` on a
-        pencil."""
+        """``(tau, eta) -> (dt/dtau, rates)`` on piece ``j`` at ``t = t0 + tau span`` (a line) or
+        ``t0 - delta + delta (1 + span / delta)^tau`` (a pencil), its constants prepared once."""
         line = self._line(j, 0.0)
         if line is not None:    # rows z_c, R: A + tau B
             (za, zb), (ra, rb), c = line
@@ -391,8 +377,7 @@ class Tracer:
                 zc, R = A + tau * B
                 return span, line_rates(zc, R, eta, c)
         else:    # a pencil: l = t_hi - t = (t_hi - t0 + delta) - d, d = exp(b0 + tau b1)
-            b0 = np.log(delta)
-            b1 = np.log(span + delta) - b0
+            b0, b1 = np.log(delta), np.log1p(span / delta)
             ab = self.table.pencil_d(j, self.table.tables[j][4] - t0 + delta, -1.0)
             A, B = np.stack([a for a, _ in ab]), np.array([[b] for _, b in ab])
             c = self.table.pencil_c(j)
@@ -487,7 +472,8 @@ class Tracer:
                     fin(d[a:b], vel[a:b], P[a:b], Q[a:b], y[:, a:b], out[:, a:b])
                 return out
             return fun
-        return self._integrate(make, np.concatenate([y0 for _, y0, _ in parts], axis=1))
+        return dop853(make, np.concatenate([y0 for _, y0, _ in parts], axis=1), self.rtol,
+                      self.atol)
 
     def piece_index(self, t):
         """Piece of every label (the lower piece at a shared end, as
