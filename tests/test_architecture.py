@@ -25,7 +25,8 @@ LAYERS = (
     ("foundations", ("psarc._version", "psarc.params", "psarc.material", "psarc.geometry",
                      "psarc.annular", "psarc.annular_arcs",
                      "psarc.similarity", "psarc.reduction",
-                     "psarc.solvers", "psarc.solvers.chebyshev", "psarc.solvers.march",
+                     "psarc.solvers", "psarc.solvers.chebyshev", "psarc.solvers.dop853",
+                     "psarc.solvers.march",
                      "psarc.solvers.newton",
                      "psarc.classical*", "psarc._deprecated")),
     ("model", ("psarc.grid", "psarc.scene", "psarc.solvers.spectral", "psarc.solvers.tracing",
@@ -258,6 +259,7 @@ def test_the_docstring_parser():
 #: Modules whose every public function with arguments documents them (numpydoc Parameters, with
 #: units); the rest of the core follows (docs/architecture.md).
 FULLY_DOCUMENTED = ("psarc.solvers.march", "psarc.solvers.spectral", "psarc.solvers.chebyshev",
+                    "psarc.solvers.dop853",
                     "psarc.scene", "psarc.grid", "psarc.solve", "psarc.vessel", "psarc.loads",
                     "psarc.result", "psarc.material", "psarc.params", "psarc.reduction",
                     "psarc.similarity", "psarc.compare", "psarc.azimuthal", "psarc.geometry",

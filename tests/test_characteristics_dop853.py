@@ -1,4 +1,4 @@
-"""The stepper of the method of characteristics (psarc.solvers.chebyshev.dop853,
+"""The stepper of the method of characteristics (psarc.solvers.dop853.dop853,
 docs/theory-insert.md I-11): scipy's DOP853 applied to every characteristic on its own, with a
 predictive step factor, and the integration error of the traced stresses against a far tighter
 tolerance."""
@@ -9,7 +9,7 @@ from scipy.integrate import solve_ivp
 import psarc
 from psarc.solvers import characteristics as C
 from psarc.solvers import tracing
-from psarc.solvers.chebyshev import dop853
+from psarc.solvers.dop853 import dop853
 
 A = np.array([0.5, 2.0, 1.0])
 Y0 = np.array([[1.0, 0.3, -0.2], [0.5, 1.0, 2.0], [0.0, 1.0, -1.0]])

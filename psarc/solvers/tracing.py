@@ -18,7 +18,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..annular_arcs import LINE, solve_arcs, unit_normal
-from .chebyshev import dop853
+from .dop853 import DenseOutput, dop853
 
 RTOL = 1e-9          # DOP853 relative tolerance along the characteristics
 #: Budget of rate evaluations of one solve, each an evaluation on all the characteristics still
@@ -678,39 +678,3 @@ class Corner:
             e = np.where(inside, np.clip(e - (self.t_of_eta(e) - t) * vel, 0.0, self.eta_end),
                          self.eta_end)
         return e
-
-
-class DenseOutput:
-    """scipy's DOP853 dense output of a one-equation solution (``OdeSolution``), evaluated on
-    all segments at once: the same segment choice and the same operations as scipy's
-    ``Dop853DenseOutput`` (so the same values), without a Python call per segment.
-
-    Parameters
-    ----------
-    sol : scipy.integrate.OdeSolution
-        ``solve_ivp(..., method="DOP853", dense_output=True).sol`` of one equation.
-    """
-
-    def __init__(self, sol):
-        ip = sol.interpolants
-        self.ts_sorted, self.side, self.ascending = sol.ts_sorted, sol.side, sol.ascending
-        self.n = len(ip)
-        self.t_old = np.array([q.t_old for q in ip], dtype=float)
-        self.h = np.array([q.h for q in ip], dtype=float)
-        self.F = np.stack([np.asarray(q.F)[:, 0] for q in ip], axis=1)   # (power, segments)
-        self.y_old = np.array([q.y_old[0] for q in ip], dtype=float)
-
-    def __call__(self, t):
-        """The solution at ``t`` (any shape). [units of the solution]"""
-        t = np.asarray(t, dtype=float)
-        flat = t.reshape(-1)
-        seg = np.clip(np.searchsorted(self.ts_sorted, flat, side=self.side) - 1, 0, self.n - 1)
-        if not self.ascending:
-            seg = self.n - 1 - seg
-        x = (flat - self.t_old[seg]) / self.h[seg]
-        y = np.zeros(flat.shape)
-        for i, f in enumerate(self.F[::-1]):
-            y += f[seg]
-            y *= x if i % 2 == 0 else 1 - x
-        y += self.y_old[seg]
-        return y.reshape(t.shape)
