@@ -174,6 +174,35 @@ _SPLIT_COND_MAX = 1e10
 _SPLIT_CANCEL_MAX = 1e3
 
 
+def split_is_conditioned(shifted) -> bool:
+    """Whether ``cond(gamma_tau I - M) <= _SPLIT_COND_MAX`` (2-norm, finite): the test of the
+    split march.
+
+    The 2-norm condition number is at most ``||A||_F ||A^-1||_F`` (within a factor 2 of it for
+    the collocation matrices); where that bound from the inverse is below a tenth of the limit
+    (the inverse then accurate to far better than that factor) the answer is yes without the
+    SVD of ``numpy.linalg.cond``, which decides every other case (singular or nearly singular
+    matrices, non-finite entries), so the decision is that of the condition number itself.
+
+    Parameters
+    ----------
+    shifted : ndarray, shape (m, m)
+        ``gamma_tau I - M`` (:func:`semi_discrete_system`). [1/m (silo) or -]
+
+    Returns
+    -------
+    bool
+    """
+    try:
+        a, b = shifted.ravel(), np.linalg.inv(shifted).ravel()
+        if math.sqrt(float(a @ a)) * math.sqrt(float(b @ b)) <= 0.1 * _SPLIT_COND_MAX:
+            return True
+    except np.linalg.LinAlgError:   # singular: the condition number decides (inf)
+        pass
+    cond = np.linalg.cond(shifted)
+    return bool(np.isfinite(cond) and cond <= _SPLIT_COND_MAX)
+
+
 def solve_nodes(scene: Scene, m: int, sigma_top=None):
     """Radial stress (effective) at the collocation nodes of every arc of the scene.
 
@@ -213,7 +242,7 @@ def solve_nodes(scene: Scene, m: int, sigma_top=None):
     sigma_top = (np.full(m, scene.sigma_top_eff) if sigma_top is None
                  else np.asarray(sigma_top, dtype=float).reshape(m))
     shifted = g_tau * np.eye(m) - M
-    if np.isfinite(cond := np.linalg.cond(shifted)) and cond <= _SPLIT_COND_MAX:
+    if split_is_conditioned(shifted):
         v = np.linalg.solve(shifted, q)
         growth = np.exp(g_tau * tau)
         sigma = _homogeneous_march(M, tau, sigma_top - growth[0] * v)
