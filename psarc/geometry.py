@@ -18,6 +18,7 @@ flat arcs) is ever formed.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -25,6 +26,8 @@ import numpy as np
 
 SILO = "silo"
 HOPPER = "hopper"
+#: Unit fan cells (:meth:`CentredFamily._unit_fan`) by family and faces (bytes), kept for reuse.
+_FANS = functools.lru_cache(maxsize=8)(lambda fam, faces: fam._unit_fan(np.frombuffer(faces)))
 
 
 def turning_angle(alpha_rad: float, beta_rad: float, state: str) -> float:
@@ -215,8 +218,7 @@ def polygon_moment(zs, xs):
     ----------
     .. [1] docs/theory.md, section 5.2 (the first moment that is the 3D cell volume per radian).
     """
-    n = len(zs)
-    out = 0.0
+    n, out = len(zs), 0.0
     for k in range(n):
         za, xa, zb, xb = zs[k], xs[k], zs[(k + 1) % n], xs[(k + 1) % n]
         out = out + (za + zb) * (za * xb - zb * xa)
@@ -471,8 +473,7 @@ class CentredFamily:
         q = _sin_ratio(eta, self.theta_w)
         k = _theta_over_sin(self.theta_w)
         z_eta = L * k * np.cos(self.theta(eta))
-        x_eta = -self.s * L * self.theta_w * q
-        return z_eta, x_eta
+        return z_eta, -self.s * L * self.theta_w * q
 
     # ---- coefficients of the conservation law --------------------------------------------
     def flux_coefficient_2d(self, eta, k_ratio: float):
@@ -636,7 +637,7 @@ class CentredFamily:
         r_hi = np.asarray(r_hi, dtype=float)[..., None]
         if self.kind == SILO:
             return self.projected_area(1.0, eta_faces) * (r_hi - r_lo)
-        area, moment = self._unit_fan(np.asarray(eta_faces, dtype=float))
+        area, moment = _FANS(self, np.asarray(eta_faces, dtype=float).tobytes())   # read only
         if self.axisymmetric:
             return moment * (r_hi ** 3 - r_lo ** 3)
         return area * (r_hi ** 2 - r_lo ** 2)
@@ -695,6 +696,5 @@ def centred_family(kind: str, *, alpha_rad: float, beta_rad: float, state: str,
     .. [1] docs/theory.md, sections 3.1 and 3.2.
     """
     psi = turning_angle(alpha_rad, beta_rad, state)
-    s = 1 if psi >= 0.0 else -1
-    return CentredFamily(kind=kind, s=s, theta_w=abs(psi), half_width_m=half_width_m,
-                         alpha=alpha_rad, axisymmetric=axisymmetric)
+    return CentredFamily(kind=kind, s=1 if psi >= 0.0 else -1, theta_w=abs(psi),
+                         half_width_m=half_width_m, alpha=alpha_rad, axisymmetric=axisymmetric)

@@ -75,7 +75,7 @@ def semi_discrete_system(family: CentredFamily, k_ratio: float, gamma: float, m:
     eta, _, _ = half_nodes(m)
     _, D_odd = parity_diff_matrices(m)
     r_ref = 1.0
-    z, _x = family.points(r_ref, eta)
+    z = family._z(r_ref, eta)   # the z of family.points alone
     z_eta, x_eta = family.eta_derivatives(r_ref, eta)
     z_r, x_r = family.r_derivatives(eta)
     b_hat = family.flux_coefficient_2d(eta, k_ratio)
