@@ -135,3 +135,51 @@ def test_n_modes_below_four_refused():
     sc = psarc.build_scene("silo2d", n_cells=4)
     with pytest.raises(ValueError, match="n_modes must be at least 4, got 3"):
         spectral.solve_accurate(sc, n_modes=3)
+
+
+def svd_decision(shifted):
+    cond = np.linalg.cond(shifted)
+    return bool(np.isfinite(cond) and cond <= spectral._SPLIT_COND_MAX)
+
+
+def test_split_test_is_the_condition_number_decision():
+    """The split march's test (the condition number of ``g I - M`` at most 1e10, bounded by the
+    Frobenius norms of the matrix and its inverse where that settles it) decides as the SVD's
+    condition number on the collocation systems of both states at 8 to 60 modes (conditioned
+    from 1e3 to beyond 1e19, where only the SVD decides), a singular system (a silo with a
+    smooth wall) and matrices of known condition numbers on both sides of the limit."""
+    decisions = set()
+    for case in CENTRED:
+        for state in ("passive", "active"):
+            for phi_w in (0.0, 20.0):
+                sc = psarc.build_scene(case, state=state, phi_deg=50.0, phi_w_deg=phi_w,
+                                       n_cells=8)
+                for m in (8, 24, 36, 60):
+                    M, _, g = spectral.semi_discrete_system(sc.family, sc.k_ratio, sc.gamma, m)
+                    shifted = g * np.eye(m) - M
+                    want = svd_decision(shifted)
+                    assert spectral.split_is_conditioned(shifted) == want, (case, state, m)
+                    decisions.add(want)
+    assert decisions == {True, False}
+    rng = np.random.default_rng(3)
+    U, _ = np.linalg.qr(rng.standard_normal((12, 12)))
+    V, _ = np.linalg.qr(rng.standard_normal((12, 12)))
+    for cond in (1e3, 9e9, 1.1e10, 1e13):   # singular values from 1 down to 1/cond
+        A = U @ np.diag(np.geomspace(1.0, 1.0 / cond, 12)) @ V.T
+        assert spectral.split_is_conditioned(A) == svd_decision(A) == (cond < 1e10), cond
+
+
+def test_split_test_needs_no_svd_on_the_default_systems(monkeypatch):
+    """On the default designs' systems (condition numbers 1e3 to 1e4) the norm bound settles
+    the split test: the SVD is not computed."""
+    def no_svd(*args, **kwargs):
+        raise AssertionError("the SVD was computed")
+
+    systems = []
+    for case in CENTRED:
+        sc = psarc.build_scene(case, n_cells=8)
+        for m in (24, 36):
+            M, _, g = spectral.semi_discrete_system(sc.family, sc.k_ratio, sc.gamma, m)
+            systems.append(g * np.eye(m) - M)
+    monkeypatch.setattr(np.linalg, "cond", no_svd)
+    assert all(spectral.split_is_conditioned(s) for s in systems)

@@ -347,6 +347,30 @@ def test_the_projected_spectral_march_on_every_path(case, kw):
         assert t[q].iloc[0] == pytest.approx(want, rel=1e-12), q
 
 
+def test_the_shared_squares_give_numpys_matrix_powers_bit_for_bit():
+    """The projected march's powers from the shared squares of E are numpy's matrix_power (the
+    same products in the same order) for every exponent it takes, whichever squares exist."""
+    from psarc.solvers.projected import _doubling, _matrix_power
+
+    E = np.random.default_rng(5).standard_normal((9, 9)) / 3.0
+    for k in range(70):
+        for squares in ([E], [E, E @ E], _grown_squares(E, 7)):
+            assert np.array_equal(_matrix_power(squares, k), np.linalg.matrix_power(E, k)), k
+    R0 = np.random.default_rng(6).standard_normal((2, 9))
+    for count in (1, 2, 5, 16, 17):
+        out = _doubling(R0, [E], count)
+        for k in range(count):
+            np.testing.assert_allclose(out[2 * k:2 * k + 2], R0 @ np.linalg.matrix_power(E, k),
+                                       rtol=1e-12, atol=1e-12 * np.max(np.abs(out)))
+
+
+def _grown_squares(E, n):
+    squares = [E]
+    while len(squares) < n:
+        squares.append(squares[-1] @ squares[-1])
+    return squares
+
+
 # ---- the fast paths against the reference implementations -------------------------------------
 @pytest.mark.parametrize("case,kw", [("cone3d", {}), ("cone3d", {"state": "active"}),
                                      ("silo3d", {}), ("wedge2d", {}), ("silo2d", {})])
