@@ -147,7 +147,8 @@ def test_split_test_is_the_condition_number_decision():
     Frobenius norms of the matrix and its inverse where that settles it) decides as the SVD's
     condition number on the collocation systems of both states at 8 to 60 modes (conditioned
     from 1e3 to beyond 1e19, where only the SVD decides), a singular system (a silo with a
-    smooth wall) and matrices of known condition numbers on both sides of the limit."""
+    smooth wall), matrices of known condition numbers on both sides of the limit and one whose
+    inverse overflows."""
     decisions = set()
     for case in CENTRED:
         for state in ("passive", "active"):
@@ -167,6 +168,8 @@ def test_split_test_is_the_condition_number_decision():
     for cond in (1e3, 9e9, 1.1e10, 1e13):   # singular values from 1 down to 1/cond
         A = U @ np.diag(np.geomspace(1.0, 1.0 / cond, 12)) @ V.T
         assert spectral.split_is_conditioned(A) == svd_decision(A) == (cond < 1e10), cond
+    with np.errstate(all="raise"):   # an inverse beyond double range is no error
+        assert not spectral.split_is_conditioned(np.diag([1.0, 1e-300]))
 
 
 def test_split_test_needs_no_svd_on_the_default_systems(monkeypatch):

@@ -195,7 +195,9 @@ def split_is_conditioned(shifted) -> bool:
     """
     try:
         a, b = shifted.ravel(), np.linalg.inv(shifted).ravel()
-        if math.sqrt(float(a @ a)) * math.sqrt(float(b @ b)) <= 0.1 * _SPLIT_COND_MAX:
+        with np.errstate(all="ignore"):   # an inverse beyond double range: the SVD decides
+            squares = float(a @ a), float(b @ b)
+        if math.sqrt(squares[0]) * math.sqrt(squares[1]) <= 0.1 * _SPLIT_COND_MAX:
             return True
     except np.linalg.LinAlgError:   # singular: the condition number decides (inf)
         pass
