@@ -458,7 +458,8 @@ def sweep(case: str, grid, *, method: str = "explicit", quantities=None, wall_he
     n_modes : int, optional
         As :func:`psarc.solve`.
     chunk_size : int, optional
-        Designs per task of a worker (default: about 16 tasks per worker, at most 256 designs).
+        Designs per task of a worker (default: about 64 tasks per worker, at most 256 designs;
+        the workers then finish within a short task of each other).
     header : dict, optional
         Further ``key: value`` provenance lines of the file.
     **params
@@ -532,7 +533,7 @@ def sweep(case: str, grid, *, method: str = "explicit", quantities=None, wall_he
                          + ("; stream them to a file (out=...) or raise max_designs"
                             if out is None else "; raise max_designs"))
     if chunk_size is None:
-        chunk_size = max(1, min(256, -(-designs.count // (16 * int(jobs)))))
+        chunk_size = max(1, min(256, -(-designs.count // (64 * int(jobs)))))
     elif isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
         raise ValueError(f"chunk_size must be a whole number of at least 1, got {chunk_size!r}")
 
