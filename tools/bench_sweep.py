@@ -381,8 +381,9 @@ def section(res: dict, args) -> str:
         "Result of a centred case adds the field interpolated at the cell centres and its hoop "
         "stress, each one matrix product of the node values "
         "(`psarc.solvers.spectral.horizontal_balance_operators`), the utilisation, and the "
-        "tables' columns, whose fresh pages the allocator maps on every solve (the page faults "
-        "above). The annular cases (insert3d, rathole3d) trace their characteristics "
+        "tables' columns, each table one block filled in place (the page faults above count "
+        "the fresh memory mapped for them). The annular cases (insert3d, rathole3d) trace their "
+        "characteristics "
         "(psarc/solvers/tracing.py: DOP853 with a step size of each characteristic's own) "
         "from every node of the regions' interpolants (wall, inner end, the field's tensor "
         "grid): " + "; ".join(
