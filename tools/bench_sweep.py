@@ -191,9 +191,10 @@ def today_cli_rate(n: int) -> tuple[float, str]:
         return n / (times[1] - times[0]), f"`psarc sweep` of commit {BASELINE_COMMIT[:7]}"
 
 
-def full_result_ms(case, repeats: int) -> float:
-    """Median time of psarc.solve(method="accurate") with the whole Result read: the wall, the
-    field (the hoop stress, the utilisation), the tables, the slices and the meta. [ms]"""
+def full_result_ms(case, repeats: int) -> tuple[float, float]:
+    """Median and fastest time of psarc.solve(method="accurate") with the whole Result read: the
+    wall, the field (the hoop stress, the utilisation), the tables, the slices and the meta
+    (the fastest shows how much of the median is the shared machine's load). [ms]"""
     base = BASE.get(case, {})
     times = []
     for _ in range(repeats):
@@ -201,7 +202,7 @@ def full_result_ms(case, repeats: int) -> float:
         res = psarc.solve(case, method="accurate", **base)
         _ = res.wall, res.field, res.tables, res.slices, dict(res.meta)
         times.append(time.perf_counter() - t0)
-    return 1e3 * statistics.median(times)
+    return 1e3 * statistics.median(times), 1e3 * min(times)
 
 
 def full_result_parts(case, repeats: int) -> dict:
@@ -349,12 +350,13 @@ def section(res: dict, args) -> str:
         f"ratio {t['cone_rate'] / t['today_rate']:.1f}x (target 10x: "
         f"{ok(t['cone_rate'] / t['today_rate'] >= 10)}).")
     for case, target in (("cone3d", 10.0), ("insert3d", 50.0), ("rathole3d", 50.0)):
-        ms, parts, kept = t["full_ms"][case], t["parts"][case], t["kept_ms"][case]
+        (ms, fastest), parts, kept = t["full_ms"][case], t["parts"][case], t["kept_ms"][case]
         traced = (f", tracing the characteristics (psarc/solvers/tracing.py) "
                   f"{parts['trace']:.0f} ms" if parts["trace"] > 0 else "")
         add(f"- **`psarc.solve(\"{case}\", method=\"accurate\")` with the whole Result** (wall, "
             f"field with the hoop stress and the utilisation, tables, meta; median of "
-            f"{args.repeats}): {ms:.1f} ms (target {target:g} ms: {ok(ms <= target)}). Of it "
+            f"{args.full_repeats}): {ms:.1f} ms (fastest {fastest:.1f} ms; target {target:g} ms, "
+            f"judged on the median: {ok(ms <= target)}). Of it "
             f"(separate repeats, {parts['total']:.1f} ms): building the scene (parameters, arcs, "
             f"grid) {parts['scene']:.1f} ms{traced}; {parts['faults']:,.0f} minor page faults per "
             f"solve (fresh memory for the tables). With glibc told to keep freed memory "
@@ -424,6 +426,7 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "numerics.md")
     args = ap.parse_args(argv)
     args.repeats = 3 if args.quick else 7
+    args.full_repeats = 5 if args.quick else 21   # the targets: more repeats, the load varies
     budget = 0.4 if args.quick else 1.2
     t_start = time.perf_counter()
     load_start = " ".join(f"{v:.2f}" for v in os.getloadavg())
@@ -452,7 +455,7 @@ def main(argv=None) -> int:
                "cone_refused": int((table["refusal"] != "").sum()),
                "cone_err": float(table["error_estimate"].max()), "n_today": n_today,
                "today_rate": today, "today_how": today_how,
-               "full_ms": {c: full_result_ms(c, args.repeats) for c in FULL_CASES},
+               "full_ms": {c: full_result_ms(c, args.full_repeats) for c in FULL_CASES},
                "parts": {c: full_result_parts(c, args.repeats) for c in FULL_CASES},
                "kept_ms": {c: kept_pages_ms(c, args.repeats) for c in FULL_CASES}}
     print("memory ...", file=sys.stderr, flush=True)
