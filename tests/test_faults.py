@@ -141,7 +141,9 @@ def test_killed_run_leaves_no_partial_set_and_no_hidden_file(tmp_path, sig):
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     proc = subprocess.Popen([sys.executable, "-m", "psarc", "run", "silo3d", "--defaults",
                              "--n-cells", "400", "--out", str(out)], cwd=tmp_path, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            # SIGINT as at a terminal, even from a suite run in the background
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline:     # until the temporary folder has its first file
         staging = [p for p in tmp_path.iterdir() if p.name.endswith(".partial")]

@@ -255,9 +255,12 @@ SLOW_SWEEP = ["sweep", "silo2d", "--param", "height_m=1:30:3000", "--n-cells", "
 def test_an_interrupted_sweep_leaves_a_valid_partial_file(tmp_path, signum, jobs):
     path = tmp_path / "s.csv"
     env = dict(os.environ, PYTHONPATH=str(REPO))
+    # Ctrl-C as at a terminal: a suite started in the background (nohup, `&`) hands its
+    # children SIGINT ignored, and Python then keeps it ignored
     proc = subprocess.Popen([sys.executable, "-m", "psarc", *SLOW_SWEEP, "--jobs", str(jobs),
                              "-o", str(path)], env=env, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:   # wait for some rows in the temporary file
         parts = list(tmp_path.glob(".s.csv.*.partial"))
