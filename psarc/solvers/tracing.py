@@ -232,7 +232,7 @@ def rates(p, dp, eta, s: int, theta_w: float, k_ratio: float, gamma: float, line
     return vel, P, Q
 
 
-def line_rates(zc, R, eta, c):
+def line_rates(zc, R, eta, c, sin=np.sin, cos=np.cos):
     """:func:`rates` on a line piece (``theta_a`` fixed, ``dp`` constant), in fewer operations:
     ``b_hat = -nb`` with ``nb = k sin(theta) g + cos(theta) m0``, ``b_hat_eta = -Dtheta X`` with
     ``X = (k - 1) sin(theta) m0 + cos(theta) (k g - w1)``, so that ``Dtheta`` cancels in
@@ -247,6 +247,9 @@ def line_rates(zc, R, eta, c):
     c : tuple of 7 float
         ``(theta_a, Dtheta, z_c', s x_c', R', k, gamma s)``: [rad], [rad], [-], [-], [-], [-],
         [N/m3].
+    sin, cos : callable, optional
+        The sine and cosine: numpy's (default), or :mod:`math`'s for Python floats (one
+        characteristic's scalars, where numpy's per-call cost exceeds the arithmetic).
 
     Returns
     -------
@@ -255,7 +258,7 @@ def line_rates(zc, R, eta, c):
     """
     tha, turn, zc_t, sx, R_t, k, gs = c
     th = eta * turn + tha
-    st, ct = np.sin(th), np.cos(th)
+    st, ct = sin(th), cos(th)
     w1 = zc_t * st + sx * ct
     m0 = zc_t * ct - sx * st
     g = w1 + R_t
@@ -604,16 +607,12 @@ class Corner:
         else:
             (za, zb), (ra, rb), c = line
             za, zb, ra, rb = float(za), float(zb), float(ra), float(rb)
-            tha, turn, zc_t, sx, R_t, k, _ = c
 
-            def fun(e, y):   # the speed of line_rates in math's scalars (numpy's per-call cost
-                tracer._count()   # exceeds the arithmetic of one equation)
+            def fun(e, y):   # line_rates in math's scalars (one equation)
+                tracer._count()
                 d = math.exp(float(y[0]))
-                th = min(max(float(e), 1e-12), 1.0) * turn + tha
-                st, ct = math.sin(th), math.cos(th)
-                g = zc_t * st + sx * ct + R_t
-                nb = st * (k * g) + ct * (zc_t * ct - sx * st)
-                vel = (nb / ((rb * d + ra) * ct)) * (-1.0 / turn)
+                vel, _, _ = line_rates(zb * d + za, rb * d + ra, min(max(float(e), 1e-12), 1.0),
+                                       c, math.sin, math.cos)
                 return np.array([1.0 / (vel * d)])
 
         def bottom(e, y):   # the last arc reached
