@@ -432,6 +432,51 @@ def solve_arcs(ts, piece: InnerPiece, alpha, theta_w, s=1):
     return u, du_dt
 
 
+def line_radius(t, piece: InnerPiece, alpha, theta_w, s=1):
+    r"""Wall label, radius and its t-derivative of arcs on a line piece: the 2x2 linear system
+    (I-3c) of :func:`closed_form_line_arc` by Cramer's rule,
+
+    .. math:: R = \frac{d_z b_x - d_x b_z}{\det M},\qquad R' = \frac{d_z e_x - d_x e_z}{\det M},
+        \qquad b = r\,e_w - Q_0,\quad \det M = d_z \Delta n_x - d_x \Delta n_z
+
+    (``Delta n = n(theta_w) - n(theta_c)``; the centre is ``C = r e_w - R n_w``), in the same
+    arithmetic for a Python float as for an array (the rat hole's jump grid asks for one arc a
+    step; :func:`arc_parameters` for many).
+
+    Parameters
+    ----------
+    t : float or numpy.ndarray
+        March labels of arcs on ``piece``. [m]
+    piece : InnerPiece
+        A line piece (its ``origin`` [m], ``direction`` [-], ``shift`` [m], ``theta_c`` [rad]).
+    alpha : float
+        Hopper half-angle from the vertical. [rad]
+    theta_w : float
+        Angle of the arc normal to the vertical at the wall. [rad]
+    s : {1, -1}, default 1
+        Orientation: +1 concave down (centre below), -1 concave up.
+
+    Returns
+    -------
+    r, R, R_t, det : float or numpy.ndarray
+        Wall label ``t - shift`` [m], radius [m], ``dR/dt`` [-] and ``det M`` [-] (``inf`` or
+        NaN radii where it vanishes: the caller refuses them).
+
+    References
+    ----------
+    docs/theory-insert.md I-3, eq. (I-3c).
+    """
+    ez, ex = math.sin(alpha), math.cos(alpha)
+    (q0z, q0x), (dz, dx) = (float(x) for x in piece.origin), (float(x) for x in piece.direction)
+    nwz, nwx = math.sin(theta_w), s * math.cos(theta_w)
+    th = piece.theta_c
+    dnz, dnx = nwz - math.sin(th), nwx - s * math.cos(th)   # n(theta_w) - n(theta_c)
+    r = t - piece.shift
+    bz, bx = r * ez - q0z, r * ex - q0x
+    det = np.float64(dz * dnx - dx * dnz)   # divides to inf, not ZeroDivisionError
+    return r, (dz * bx - dx * bz) / det, (dz * ex - dx * ez) / det, det
+
+
 def arc_parameters(ts, piece: InnerPiece, alpha, theta_w, s=1):
     r"""Centre, radius and inner angle of many arcs of one piece, and their t-derivatives, in
     closed form.
@@ -487,12 +532,7 @@ def arc_parameters(ts, piece: InnerPiece, alpha, theta_w, s=1):
     with np.errstate(all="ignore"):
         if piece.kind == LINE:
             th = piece.theta_c
-            dnz, dnx = nwz - math.sin(th), nwx - s * math.cos(th)   # n(theta_w) - n(theta_c)
-            r = t - piece.shift
-            bz, bx = r * ez - q0z, r * ex - q0x
-            det = np.float64(dz * dnx - dx * dnz)   # divides to inf, not ZeroDivisionError
-            R = (dz * bx - dx * bz) / det
-            R_t = (dz * ex - dx * ez) / det
+            r, R, R_t, det = line_radius(t, piece, alpha, theta_w, s)
             p[:, 0], p[:, 1] = r * ez - R * nwz, r * ex - R * nwx
             p[:, 3] = th
             dp[:, 0], dp[:, 1], dp[:, 3] = ez - R_t * nwz, ex - R_t * nwx, 0.0

@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import material as mat
 from ..annular import rathole_family
-from ..annular_arcs import LINE
+from ..annular_arcs import LINE, line_radius
 from ..geometry import turning_angle
 from ..grid import (
     MIN_PIECE_STEPS,
@@ -170,8 +170,11 @@ class _JumpCoefficients:
 
     On a line piece every arc in closed form (I-3c) has ``theta_a = theta_c`` and the same
     t-derivatives, hence the same face angles and ``b_hat``: from the second arc on only
-    ``z = z_c + R sin(theta)`` is evaluated (the same arithmetic, the same values); the first
-    (the top arc, by Newton-Raphson) is evaluated whole."""
+    ``z = z_c + R sin(theta)`` is evaluated, ``z_c`` and ``R`` in Python floats by
+    :func:`psarc.annular_arcs.line_radius` (the arithmetic of the family's closed form, the
+    same values, without its per-call array overhead; an arc it would refuse is asked of the
+    family, which refuses it); the first (the top arc, by Newton-Raphson) is evaluated
+    whole."""
 
     def __init__(self, family, eta_faces, k_ratio):
         self.args, self.shared = (family, eta_faces, k_ratio), None
@@ -187,8 +190,14 @@ class _JumpCoefficients:
             self.shared = (np.sin(family.theta(eta_faces, r))[0].tolist(),
                            family.flux_coefficient_2d(r, eta_faces, k_ratio)[0].tolist())
         st, b_hat = self.shared
-        p, _ = family.arcs(r)
-        zc, R = float(p[0, 0]), float(p[0, 2])
+        piece = family.pieces[0]
+        with np.errstate(all="ignore"):
+            r_w, R, _, _ = line_radius(t, piece, family.alpha, family.theta_w, family.s)
+            zc = float(r_w * math.sin(family.alpha) - R * math.sin(family.theta_w))
+        R = float(R)
+        if not (R > 0.0 and math.isfinite(R) and math.isfinite(zc)):
+            p, _ = family.arcs(r)   # raises the family's refusal of this arc
+            zc, R = float(p[0, 0]), float(p[0, 2])
         z0, z1 = zc + R * st[i], zc + R * st[i + 1]
         return 0.5 * z1 * z1 - 0.5 * z0 * z0, z1 * b_hat[i + 1]
 
