@@ -156,6 +156,27 @@ def test_explicit_march_converges_to_it_at_first_order(case, params):
     assert np.all((ratios > 0.4) & (ratios < hi)), ratios
 
 
+@pytest.mark.parametrize("case,params", [("insert3d", INSERT), ("rathole3d", RATHOLE)])
+def test_field_on_the_grid_equals_the_field_at_its_points(case, params, monkeypatch):
+    # The cells' field interpolates a region spanning whole arcs once for all its arcs (one
+    # matrix product); the point-by-point interpolant at the same points is the reference.
+    seen = []
+    plain = C.field_values
+
+    def spy(plan, t, eta, grid=False):
+        seen.append((plan, t, eta, grid))
+        return plain(plan, t, eta, grid)
+    monkeypatch.setattr(C, "field_values", spy)
+    psarc.solve(case, method="accurate", **params)
+    plan, t, eta, _ = next(call for call in seen if call[3])
+    T, E = np.meshgrid(t, eta, indexing="ij")
+    at_points = plain(plan, T.ravel(), E.ravel()).reshape(T.shape)
+    on_grid = plain(plan, t, eta, grid=True)
+    assert on_grid.shape == (t.size, eta.size)
+    np.testing.assert_array_equal(np.isnan(on_grid), np.isnan(at_points))
+    np.testing.assert_allclose(on_grid, at_points, rtol=1e-13, atol=0.0, equal_nan=True)
+
+
 def test_rathole_free_surface_and_corner_jump():
     # The inner end carries T/k exactly; the field next to the surface, below the corner
     # characteristic, tends to it; the wall stress jumps where the corner characteristic

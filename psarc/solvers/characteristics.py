@@ -492,11 +492,7 @@ def solve_characteristics(scene, n_modes: int | None = None, inner_sigma=None, e
     n_regions = len(plan)
     sigma, field_err = None, None
     if field:
-        T, E = np.meshgrid(labels, eta_out, indexing="ij")
-        tt, ee = T.ravel(), E.ravel()
-        chunk = 100_000   # bounded memory: the interpolation matrices are (points x nodes)
-        sigma = np.concatenate([field_values(plan, tt[i:i + chunk], ee[i:i + chunk])
-                                for i in range(0, tt.size, chunk)]).reshape(T.shape)
+        sigma = field_values(plan, labels, eta_out, grid=True)
         if cone is not None:
             sigma[cone.rows] = cone.at_rows(eta_out)
         # the interpolant against characteristics traced midway between its nodes
@@ -556,18 +552,22 @@ def _trace_regions(tracer, regs, n1, n2, nf, inner_sigma, eta_range=(0.0, 1.0)):
     return entries
 
 
-def field_values(plan, t, eta):
+def field_values(plan, t, eta, grid: bool = False):
     """The field interpolant (Chebyshev in ``t``, then in the region's scaled ``eta``) at the
-    points ``(t, eta)``.
+    points ``(t, eta)``, or on the tensor grid of the labels ``t`` and positions ``eta``.
 
     Parameters
     ----------
     plan : list of dict
         The traced regions (each ``reg`` and, if it has one, its ``field`` nodes and values).
     t : array_like
-        March labels of the points. [m]
+        March labels of the points (with ``grid``: of the grid's arcs, distinct). [m]
     eta : array_like
-        Arc positions of the points. [-]
+        Arc positions of the points (with ``grid``: the positions on every arc). [-]
+    grid : bool, optional
+        ``t`` and ``eta`` are the axes of a tensor grid (the field at the cells): the result
+        has shape ``(t.size, eta.size)``, and on a region spanning whole arcs the positions
+        are interpolated once for all its arcs (one matrix product). Default False.
 
     Returns
     -------
@@ -576,11 +576,17 @@ def field_values(plan, t, eta):
     """
     t = np.asarray(t, dtype=float).ravel()
     eta = np.asarray(eta, dtype=float).ravel()
-    out = np.full(t.size, np.nan)
-    done = np.zeros(t.size, dtype=bool)
-    # a field repeats each arc's label once per cell: the interpolation in t, and the region's
-    # bounds (a Newton-Raphson solve at a corner characteristic), on the distinct labels only
-    labels, inv = np.unique(t, return_inverse=True)
+    if grid:   # the points of the grid, each arc's positions in turn
+        positions, shape = eta, (t.size, eta.size)
+        labels, inv = t, np.repeat(np.arange(t.size), eta.size)
+        pos, eta = np.tile(np.arange(eta.size), t.size), np.tile(eta, t.size)
+    else:
+        # a field repeats each arc's label once per cell: the interpolation in t, and the
+        # region's bounds (a Newton-Raphson solve at a corner characteristic), on the distinct
+        # labels only
+        labels, inv = np.unique(t, return_inverse=True)
+    out = np.full(eta.size, np.nan)
+    done = np.zeros(eta.size, dtype=bool)
     for entry in plan:
         reg = entry["reg"]
         if "field" not in entry:
@@ -604,23 +610,32 @@ def field_values(plan, t, eta):
             continue
         V = vals.reshape(x.size, xi.size)
         Vt = barycentric(V.T, x, w, reg.var(ul)).T    # (n_labels, n_xi)
+        if grid and reg.wall and reg.inner:   # whole arcs: s = eta, the same on every arc
+            out[sel] = barycentric(Vt, xi, wi, positions)[at, pos[sel]]
+            done[sel] = True
+            continue
         width = np.maximum(hi_u - lo_u, 1e-300)
         s = (eta[sel] - lo_u[at]) / width[at]
         val = np.empty(sel.size)
+        # a point on a node (within 1e-15) takes its value: its nearest node, found by bisection
+        # (xi ascending), instead of a (points x nodes) comparison
+        k = np.clip(np.searchsorted(xi, s), 1, xi.size - 1)
+        near = np.where(s - xi[k - 1] < xi[k] - s, k - 1, k)
+        on_node = np.abs(s - xi[near]) < 1e-15
         for a in range(0, sel.size, _FIELD_CHUNK):    # bounded temporaries: (chunk x n_xi)
             b = min(a + _FIELD_CHUNK, sel.size)
-            diff = s[a:b, None] - xi[None, :]
-            exact = np.abs(diff) < 1e-15
-            diff[exact] = 1.0
-            c = wi[None, :] / diff
+            c = np.subtract.outer(s[a:b], xi)
+            hit = on_node[a:b]
+            c[hit, near[a:b][hit]] = 1.0
+            np.divide(wi, c, out=c)                    # the barycentric weights w_k / (s - x_k)
             rows = Vt[at[a:b]]
-            v = np.sum(c * rows, axis=1) / np.sum(c, axis=1)
-            hit = exact.any(axis=1)
-            v[hit] = rows[hit][exact[hit]]
+            num = np.sum(np.multiply(c, rows, out=rows), axis=1)
+            v = num / np.sum(c, axis=1)
+            v[hit] = Vt[at[a:b][hit], near[a:b][hit]]
             val[a:b] = v
         out[sel] = val
         done[sel] = True
-    return out
+    return out.reshape(shape) if grid else out
 
 
 #: Points of :func:`field_values` interpolated across the arcs at a time.
