@@ -176,6 +176,10 @@ def insert_surface(scene, t, sigma_R_eff, contacts=None) -> dict:
 #: points) integrate it to rounding.
 FORCE_GAUSS_POINTS = 12
 FORCE_MIN_SUBINTERVALS = 8
+#: Gauss-Legendre points on a sub-interval at most a quarter as long as those (between two
+#: arcs): Gauss's error falls as the sub-interval's length to the power 2 m, so 6 points
+#: there integrate to rounding what 12 do on the long ones (tests/test_insert_forces.py).
+FORCE_GAUSS_POINTS_SHORT = 6
 
 
 #: Points per block of the interpolation at the quadrature points (a power of two: the blocks
@@ -226,9 +230,10 @@ def insert_forces_accurate(scene, inner_regions) -> dict:
     regs = [item for item in inner_regions
             if fam.pieces[item[0].j].name in ("apex zone", "insert")]
     arcs = scene.r[np.nonzero(_insert_rows(scene))[0]]
-    xg, wg = np.polynomial.legendre.leggauss(FORCE_GAUSS_POINTS)
-    quadrature = []   # per region: its points, their contacts and weights (both levels' own)
-    for reg, _, _ in regs:
+    rules = {m: np.polynomial.legendre.leggauss(m)
+             for m in (FORCE_GAUSS_POINTS, FORCE_GAUSS_POINTS_SHORT)}
+    quadrature = []   # per region and rule: points, contacts and weights (both levels' own)
+    for i, (reg, _, _) in enumerate(regs):
         piece = fam.pieces[reg.j]
         l_ends = _contacts(scene, [piece.t_lo, piece.t_hi])["l_m"]
         dl_dt = abs(l_ends[1] - l_ends[0]) / (piece.t_hi - piece.t_lo)
@@ -236,18 +241,23 @@ def insert_forces_accurate(scene, inner_regions) -> dict:
         cuts = np.unique(np.concatenate([
             np.linspace(float(reg.var(reg.lo)), float(reg.var(reg.hi)),
                         FORCE_MIN_SUBINTERVALS + 1), reg.var(inside)]))
-        a, b = cuts[:-1, None], cuts[1:, None]
-        xq = 0.5 * (b - a) * xg[None, :] + 0.5 * (a + b)
-        tq = reg.label(xq.ravel())
-        dt_dx = np.ones_like(tq) if reg.t_sing is None else tq - reg.t_sing
-        contacts = _contacts(scene, tq)
-        wgt = (0.5 * (b - a) * wg[None, :]).ravel() * dt_dx * dl_dt * contacts["z_m"]
-        quadrature.append((xq, contacts, wgt, reg.label(cuts[:-1])))
+        short = np.diff(cuts) <= (cuts[-1] - cuts[0]) / (4 * FORCE_MIN_SUBINTERVALS)
+        for m, sub in ((FORCE_GAUSS_POINTS, ~short), (FORCE_GAUSS_POINTS_SHORT, short)):
+            if not sub.any():
+                continue
+            xg, wg = rules[m]
+            a, b = cuts[:-1][sub, None], cuts[1:][sub, None]
+            xq = 0.5 * (b - a) * xg[None, :] + 0.5 * (a + b)
+            tq = reg.label(xq.ravel())
+            dt_dx = np.ones_like(tq) if reg.t_sing is None else tq - reg.t_sing
+            contacts = _contacts(scene, tq)
+            wgt = (0.5 * (b - a) * wg[None, :]).ravel() * dt_dx * dl_dt * contacts["z_m"]
+            quadrature.append((i, xq, contacts, wgt, reg.label(cuts[:-1][sub])))
     results = []
     for level in (1, 2):   # 1: the coarse interpolants, 2: the fine ones
         lows, fv, fh = [], [], 0.0
-        for (_, coarse, fine), (xq, contacts, wgt, low) in zip(regs, quadrature, strict=True):
-            x_n, w_n, vals = coarse if level == 1 else fine
+        for i, xq, contacts, wgt, low in quadrature:
+            x_n, w_n, vals = regs[i][1] if level == 1 else regs[i][2]
             surf = insert_surface(scene, None, _interpolated(vals, x_n, w_n, xq.ravel()),
                                   contacts)
             fv.append(scene.vessel_factor * (surf["p_v_Pa"] * wgt).reshape(xq.shape).sum(axis=1))

@@ -32,6 +32,25 @@ def test_forces_agree_with_a_refined_solution_within_their_estimate(default_and_
         assert rel <= est, (key, rel, est)
 
 
+@pytest.mark.parametrize("state", STATES)
+def test_short_sub_intervals_integrate_to_rounding_with_fewer_points(state, monkeypatch):
+    # Between two arcs a sub-interval is short: Gauss's error falls as its length to the power
+    # 2 m, so FORCE_GAUSS_POINTS_SHORT points there give what the long ones' rule gives.
+    from psarc import loads
+    from psarc.solvers.characteristics import solve_characteristics
+
+    scene = build_scene("insert3d", state=state)
+    regions = solve_characteristics(scene, field=False)["inner_regions"]
+    fewer = loads.insert_forces_accurate(scene, regions)
+    monkeypatch.setattr(loads, "FORCE_GAUSS_POINTS_SHORT", loads.FORCE_GAUSS_POINTS)
+    full = loads.insert_forces_accurate(scene, regions)
+    for key in ("vertical_force_N", "horizontal_force_half_N"):
+        assert abs(fewer[key] - full[key]) <= 1e-14 * abs(full[key]), key
+    scale = np.max(np.abs(full["cumulative_N"]))
+    np.testing.assert_allclose(fewer["cumulative_N"], full["cumulative_N"], rtol=0.0,
+                               atol=1e-14 * scale)
+
+
 def test_trapezoid_on_the_arcs_is_the_coarse_check(default_and_refined):
     # the old figure (trapezoid on the default arcs) is 1e-4 off; the new one is not
     default, refined = default_and_refined
