@@ -79,7 +79,13 @@ class ConeTop:
             raise ValueError("the axis piece of the insert family is not the plain cone's arcs")
         t = np.asarray(scene.r, dtype=float)
         self.rows = t >= axis.t_lo - 1e-12 * max(1.0, abs(axis.t_lo))
-        labels = np.concatenate([t[self.rows], [axis.t_lo]]) - axis.shift
+        rows = t[self.rows]
+        self._n_rows = rows.size
+        # the piece's lowest arc, unless the grid ends on it (a piece end is on the grid): a
+        # repeated label would break the equal steps of the plain cone's own (geometric) grid,
+        # which the spectral march takes with one matrix exponential and its powers
+        labels = (rows if rows.size and rows[-1] == axis.t_lo
+                  else np.concatenate([rows, [axis.t_lo]])) - axis.shift
         sc = dataclasses.replace(scene, case="cone3d", family=cone, r=labels)
         self._interp = interpolate_even
         while True:   # more modes until the two resolutions agree (steep cones need them)
@@ -106,7 +112,7 @@ class ConeTop:
             Shape ``(rows, eta)``. [Pa]
         """
         nodes, m = (self.fine, self.m2) if fine else (self.coarse, self.m1)
-        return self._interp(nodes[:-1], m, np.asarray(eta, dtype=float))
+        return self._interp(nodes[:self._n_rows], m, np.asarray(eta, dtype=float))
 
     def bottom(self, eta):
         """Stress on the lowest arc of the axis piece at ``eta``.
