@@ -10,6 +10,7 @@ with the projected-area estimate and with Jenike's rat-hole criterion are in
 """
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -187,6 +188,15 @@ FORCE_GAUSS_POINTS_SHORT = 6
 POINTS_PER_BLOCK = 1024
 
 
+@functools.lru_cache(maxsize=8)
+def _gauss_legendre(m: int):
+    """``numpy.polynomial.legendre.leggauss(m)``, computed once per ``m`` (an eigenvalue
+    problem: a millisecond a call), read-only."""
+    x, w = np.polynomial.legendre.leggauss(m)
+    x.flags.writeable = w.flags.writeable = False
+    return x, w
+
+
 def _interpolated(values, x, w, x_out):
     """:func:`psarc.solvers.chebyshev.barycentric` of ``values`` at ``x_out``, by blocks of
     points (its matrices stay in the cache)."""
@@ -230,8 +240,7 @@ def insert_forces_accurate(scene, inner_regions) -> dict:
     regs = [item for item in inner_regions
             if fam.pieces[item[0].j].name in ("apex zone", "insert")]
     arcs = scene.r[np.nonzero(_insert_rows(scene))[0]]
-    rules = {m: np.polynomial.legendre.leggauss(m)
-             for m in (FORCE_GAUSS_POINTS, FORCE_GAUSS_POINTS_SHORT)}
+    rules = {m: _gauss_legendre(m) for m in (FORCE_GAUSS_POINTS, FORCE_GAUSS_POINTS_SHORT)}
     quadrature = []   # per region and rule: points, contacts and weights (both levels' own)
     for i, (reg, _, _) in enumerate(regs):
         piece = fam.pieces[reg.j]
