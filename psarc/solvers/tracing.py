@@ -17,7 +17,7 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..annular_arcs import LINE, solve_arcs, unit_normal
+from ..annular_arcs import LINE, arc_parameters, unit_normal
 from .dop853 import DenseOutput, dop853
 
 RTOL = 1e-9          # DOP853 relative tolerance along the characteristics
@@ -56,13 +56,9 @@ class ArcTable:
         e_w = np.array([math.sin(family.alpha), math.cos(family.alpha)])
         for piece in family.pieces:
             if piece.kind == LINE:
-                t = np.array([piece.t_lo, piece.t_hi])
-                u, du = solve_arcs(t, piece, family.alpha, family.theta_w, s=family.s)
-                wl = np.asarray(piece.wall_label(t), dtype=float) * np.ones(2)
-                c = wl[0] * e_w - u[0, 1] * self.n_w
-                dc = e_w - du[0, 1] * self.n_w
-                p0 = np.array([c[0], c[1], u[0, 1], u[0, 2]])
-                dp = np.array([dc[0], dc[1], du[0, 1], 0.0])
+                # the lowest arc in closed form (I-3c, the family's own: refused as it refuses)
+                p0, dp = (x[0].copy() for x in arc_parameters(
+                    np.array([piece.t_lo]), piece, family.alpha, family.theta_w, s=family.s))
                 if _is_axis(piece):  # crown exactly on the axis: z_c = 0 (round-off would be 1e-17)
                     p0[0], dp[0] = 0.0, 0.0
                 self.tables.append((LINE, piece.t_lo, p0, dp))
