@@ -18,6 +18,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..annular_arcs import LINE, solve_arcs, unit_normal
+from . import lineflow
 from .dop853 import DenseOutput, dop853
 
 RTOL = 1e-9          # DOP853 relative tolerance along the characteristics
@@ -29,6 +30,9 @@ MAX_EVALS = 6000
 #: ``delta |b/a|`` at the start of a characteristic on a pencil, traced in ``ln(t - t0 + delta)``:
 #: the ``eta`` it first sweeps across the arcs in (docs/theory-insert.md I-11). [-]
 GRADING = 0.3
+#: Line pieces traced as one autonomous flow (:mod:`psarc.solvers.lineflow`), DOP853 where it
+#: does not apply; False: DOP853 everywhere (the reference of the tests).
+LINE_FLOW = True
 
 
 def _is_axis(piece) -> bool:
@@ -324,7 +328,7 @@ class Tracer:
              k, gamma * s)
         return (p0[0] + dp[0] * (ts - t_lo), dp[0]), (p0[2] + dp[2] * (ts - t_lo), dp[2]), c
 
-    def up_in_t(self, j, t0, t1, eta0, lnG0, J0):
+    def up_in_t(self, j, t0, t1, eta0, lnG0, J0, flow: bool = True):
         """Trace characteristics on piece ``j`` from labels ``t0`` up to ``t1`` (arrays), with
         ``t`` as the variable (``ln(t - t_sing)`` towards a singular label, where the arcs are
         similar; ``ln(t - t0 + delta)`` on a pencil, I-11): returns ``eta, ln G, J`` at ``t1``.
@@ -343,6 +347,9 @@ class Tracer:
             Start positions along the arcs. [-]
         lnG0, J0 : numpy.ndarray
             ``ln G`` [-] and ``J`` [Pa] at ``t0``.
+        flow : bool, optional
+            On a line piece, the autonomous flow (:mod:`psarc.solvers.lineflow`) where it
+            applies (default); False: DOP853.
 
         Returns
         -------
@@ -351,7 +358,13 @@ class Tracer:
         """
         ts = self.t_sing.get(j)
         if ts is not None:    # similar arcs (a line piece): in ln(t - ts)
-            return tuple(self._line_batch(j, [self._up_part(ts, t0, t1, eta0, lnG0, J0)]))
+            return tuple(self._line_batch(j, [self._up_part(ts, t0, t1, eta0, lnG0, J0)], flow))
+        if flow and LINE_FLOW and self.table.tables[j][0] == LINE:   # DOP853 in t where it fails
+            y, rest = self._flow(j, None, (t0, t1, eta0, lnG0, J0))
+            if rest.size:
+                y[:, rest] = self.up_in_t(j, *(a[rest] for a in (t0, t1, eta0, lnG0, J0)),
+                                          flow=False)
+            return tuple(y)
         span, delta = t1 - t0, None
         if self.table.tables[j][0] != LINE:   # a pencil: each in ln(t - t0 + delta) (GRADING)
             vel0 = np.maximum(np.abs(self._rates(j, t0, eta0)[0]), 1e-300)
@@ -433,7 +446,7 @@ class Tracer:
                 np.divide(dt_dtau, d, out=out[0])
             return ins, fin
         zero = np.zeros(t0.size)
-        return ts, np.stack([np.log(t0 - ts), zero, zero]), part
+        return ts, np.stack([np.log(t0 - ts), zero, zero]), part, (t0, eta0)
 
     def _up_part(self, ts, t0, t1, eta0, lnG0, J0):
         """Characteristics from ``t0`` up to ``t1`` for :meth:`_line_batch`, in ``ln(t - ts)``:
@@ -450,20 +463,39 @@ class Tracer:
             def fin(d, vel, P, Q, y, out):
                 _derivative(d * b1, vel, P, Q, y[2], out)
             return ins, fin
-        return ts, np.stack([eta0, lnG0, J0]), part
+        return ts, np.stack([eta0, lnG0, J0]), part, (t0, t1, eta0, lnG0, J0)
 
-    def _line_batch(self, j, parts):
+    def _flow(self, j, ts, args):
+        """:func:`psarc.solvers.lineflow.trace_part` on line piece ``j`` (flows kept per piece)."""
+        return lineflow.trace_part(self.__dict__.setdefault("_flows", {}), j, self._line(j, 0.0),
+                                   line_rates, ts, args, self.rtol, self.stress_scale, self._count)
+
+    def _line_batch(self, j, parts, flow: bool = True):
         """Integrate sets of characteristics of line piece ``j`` (:meth:`_inner_part`,
-        :meth:`_up_part`, the same ``ts``) in one batch, one rate evaluation for all: each part
-        gives ``t - ts`` and ``eta`` of its characteristics and turns the rates into its
-        derivative. Returns the unknowns at ``tau = 1``, the parts' in turn."""
+        :meth:`_up_part`, the same ``ts``) in one batch: by the line flow where it applies
+        (``flow``), the rest by DOP853, one rate evaluation for all: each part gives ``t - ts``
+        and ``eta`` of its characteristics and turns the rates into its derivative. Returns the
+        unknowns at ``tau = 1``, the parts' in turn."""
+        if flow and LINE_FLOW:
+            got = [self._flow(j, ts, spec) for ts, _, _, spec in parts]
+            rest = [(ts, [a[r] for a in spec]) for (ts, _, _, spec), (_, r) in zip(parts, got, strict=True)]
+            redo = [(self._inner_part if len(a) == 2 else self._up_part)(ts, *a)
+                    for ts, a in rest if a[0].size]
+            if redo:
+                y = self._line_batch(j, redo, flow=False)
+                k = 0
+                for y_part, r in got:
+                    if r.size:
+                        y_part[:, r] = y[:, k:k + r.size]
+                        k += r.size
+            return np.concatenate([y_part for y_part, _ in got], axis=1)
         (za, zb), (ra, rb), c = self._line(j, parts[0][0])
-        ends = np.cumsum([0] + [y0.shape[1] for _, y0, _ in parts])
+        ends = np.cumsum([0] + [y0.shape[1] for _, y0, _, _ in parts])
 
         def make(idx):
             cut = np.searchsorted(idx, ends)
             subs = [(cut[i], cut[i + 1], part(idx[cut[i]:cut[i + 1]] - ends[i]))
-                    for i, (_, _, part) in enumerate(parts) if cut[i + 1] > cut[i]]
+                    for i, (_, _, part, _) in enumerate(parts) if cut[i + 1] > cut[i]]
 
             def fun(tau, y):
                 self._count()
@@ -475,7 +507,7 @@ class Tracer:
                     fin(d[a:b], vel[a:b], P[a:b], Q[a:b], y[:, a:b], out[:, a:b])
                 return out
             return fun
-        return dop853(make, np.concatenate([y0 for _, y0, _ in parts], axis=1), self.rtol,
+        return dop853(make, np.concatenate([y0 for _, y0, _, _ in parts], axis=1), self.rtol,
                       self.atol)
 
     def piece_index(self, t):
