@@ -9,21 +9,25 @@ speed of the characteristics is a function of ``eta`` alone,
 .. math:: \frac{d\eta}{du} = F(\eta) = (t - t_R)\,\frac{b}{a}
     = -\frac{\hat n_b(\eta)}{r_b \cos\theta\,\Delta\theta},
 
-so every characteristic is a shift in ``u`` of one master solution (one per interval between
-the zeros of ``F``), and ``ln G`` and ``J`` along it are quadratures of known functions,
+so the time a characteristic takes from ``eta_0`` to ``eta`` is ``T(eta) - T(eta_0)``,
+``T = int d eta / F`` (a Chebyshev series; with an attracting zero ``z`` of ``F``,
+``T = ln|eta - z| / F'(z) + int h``, ``h = 1/F - 1/(F'(z)(eta - z))`` analytic), and ``ln G``
+and ``J`` along it are quadratures of known functions,
 
 .. math:: \ln G_1 = \ln G_0 + \int p\,du,\qquad
     J_1 = e^{-L_1} J_0 + \int q\, e^{L(u) - L_1}\,du,
 
 ``p = (t - t_R) P``, ``q = (t - t_R) Q``, ``L`` the running integral of ``p``
-(:func:`psarc.solvers.tracing.rates`). :func:`flow` builds the master solutions (scipy's
-DOP853 with dense output, at a tolerance far below the tracer's; towards an attracting zero
-``z`` of ``F`` the linear tail ``eta - z ~ exp(F'(z) u)``), :func:`trace` inverts them at each
-characteristic's start, and integrates on adaptive Chebyshev-Lobatto panels in ``u`` (17
-points, split where the embedded 9-point rule differs by more than the tolerance), every panel
-of every characteristic in one rate evaluation. Where the flow's assumptions fail (``r_b = 0``,
-more than one zero, a repelling zero, a characteristic leaving the arcs, non-finite values)
-the characteristics are flagged, and the tracer integrates them with DOP853 instead.
+(:func:`psarc.solvers.tracing.rates`), taken in ``zeta = eta`` (or ``ln|eta - z|`` towards a
+zero, where ``eta`` tends to ``z`` exponentially in ``u``) with ``du = d zeta / F`` times
+``d zeta / d eta``. :func:`flow` fits ``T``; :func:`trace` finds each characteristic's end
+(``T(eta_1) = T(eta_0) + u_1 - u_0`` by safeguarded Newton-Raphson, or ``eta_1 = 0`` at the
+inner end) and integrates on adaptive Chebyshev-Lobatto panels in ``zeta`` (17 points, halved
+where the last two Chebyshev coefficients of an integrand exceed the tolerance), all panels of
+all characteristics in one rate evaluation a round. Where the flow's assumptions fail
+(``r_b = 0``, more than one zero, a repelling zero or one near an end of the arcs, a
+characteristic leaving the arcs or on the zero itself, non-finite values) the characteristics
+are flagged, and the tracer integrates them with DOP853 instead.
 """
 from __future__ import annotations
 
@@ -32,26 +36,26 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.polynomial import Chebyshev
 from numpy.polynomial import chebyshev as _cheb
-from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-from .dop853 import DenseOutput
-
-#: Chebyshev-Lobatto points of a panel (the embedded rule uses every other one). [-]
+#: Chebyshev-Lobatto points of a panel. [-]
 PANEL_POINTS = 17
 #: Rounds of panel halving before a characteristic is handed to DOP853. [-]
 MAX_ROUNDS = 30
 #: Samples of ``F`` on [0, 1] for its zeros. [-]
 SAMPLES = 129
-#: Distance from an attracting zero where the master solution hands over to its linear tail. [-]
-TAIL = 1e-8
+#: Degrees of the Chebyshev fits of ``1/F`` (or ``h``) tried, lowest first. [-]
+FIT_DEGREES = (48, 96, 192)
+#: ``|eta - z|`` below which ``(eta - z)/F`` is taken from ``h``'s Taylor series at ``z``. [-]
+NEAR = 1e-3
 
 
 @functools.lru_cache(maxsize=4)
 def panel_rule(n: int = PANEL_POINTS):
-    """Chebyshev-Lobatto points on [-1, 1], the cumulative integration matrix and the
-    Clenshaw-Curtis weights of the ``n`` points and of every other one.
+    """Chebyshev-Lobatto points on [-1, 1], the cumulative integration matrix, the
+    Clenshaw-Curtis weights, and the map to the last two Chebyshev coefficients.
 
     Parameters
     ----------
@@ -61,68 +65,71 @@ def panel_rule(n: int = PANEL_POINTS):
     Returns
     -------
     x, C, w, T : numpy.ndarray
-        Points (ascending), ``(C f)_k = int_{-1}^{x_k} f``, the Clenshaw-Curtis weights, and
-        the last two rows of the map from values to Chebyshev coefficients (their sum of
-        magnitudes estimates the error of a panel). [-]
+        Points (ascending), ``(C f)_k = int_{-1}^{x_k} f``, the weights ``C[-1]``, and ``T``
+        (``n x 2``) with ``f @ T`` the last two Chebyshev coefficients of ``f`` (their
+        magnitudes estimate the error of a panel). [-]
     """
-    def rule(m):
-        x = -np.cos(np.pi * np.arange(m) / (m - 1))
-        V = _cheb.chebvander(x, m - 1)
-        integ = np.stack([_cheb.chebint(np.eye(m)[i], lbnd=-1.0) for i in range(m)], axis=1)
-        C = _cheb.chebvander(x, m) @ integ @ np.linalg.inv(V)
-        return x, C
-    x, C = rule(n)
-    T = np.linalg.inv(_cheb.chebvander(x, n - 1))[-2:]
-    return x, C, C[-1].copy(), T.T.copy()
+    x = -np.cos(np.pi * np.arange(n) / (n - 1))
+    Vinv = np.linalg.inv(_cheb.chebvander(x, n - 1))
+    integ = np.stack([_cheb.chebint(np.eye(n)[i], lbnd=-1.0) for i in range(n)], axis=1)
+    C = _cheb.chebvander(x, n) @ integ @ Vinv
+    return x, C, C[-1].copy(), Vinv[-2:].T.copy()
 
 
-@dataclass
-class Interval:
-    """One master solution of ``d eta / d tau = G(eta)`` (``G = d F``, ``tau = d u``).
-
-    Attributes: ``lo, hi`` its range of ``eta``; ``sol`` (:class:`DenseOutput`), ``knots``
-    (``tau`` and ``eta`` of its steps) and ``tau_end`` (where it stops); ``zero`` the
-    attracting zero it tends to (or None: it ends on the arcs' end ``eta_end`` at ``tau_end``)
-    and ``slope = G'(zero)``.
-    """
-    lo: float
-    hi: float
-    sol: DenseOutput
-    knots: tuple
-    tau_end: float
-    eta_end: float
-    zero: float | None
-    slope: float
-
-    def eta(self, tau):
-        """``eta`` at ``tau`` (the linear tail beyond ``tau_end`` towards a zero)."""
-        tau = np.asarray(tau, dtype=float)
-        inside = np.minimum(tau, self.tau_end)
-        e = self.sol(inside)
-        if self.zero is not None:
-            with np.errstate(invalid="ignore", over="ignore"):
-                tail = self.zero + (self.eta_end - self.zero) * np.exp(
-                    self.slope * (tau - self.tau_end))
-            e = np.where(tau > self.tau_end, tail, e)
-        return e
+def _given(values):
+    """A stand-in for ``numpy.sin`` or ``cos`` returning values already computed."""
+    return lambda _: values
 
 
 @dataclass
 class Flow:
-    """The master solutions of a line piece traced in direction ``d`` (``u`` increasing if
-    ``d = 1``): ``intervals`` (one or two :class:`Interval`), ``t_R`` [m], ``side`` the sign of
-    ``t - t_R`` on the piece, ``G`` and ``rates`` the functions of :func:`flow`."""
-    intervals: list
+    """The time function of a line piece traced in direction ``d`` (``u`` increasing if
+    ``d = 1``; ``G = d F``, ``tau = d u``).
+
+    Attributes: ``t_R`` [m]; ``side`` the sign of ``t - t_R`` on the piece; ``zero`` the
+    attracting zero of ``G`` (None: ``G`` of one sign, the characteristics reach the end
+    ``sink`` of the arcs), ``slope = G'(zero)``; ``T`` the Chebyshev series of ``int 1/G``
+    (or of ``int h``), ``h3`` the Taylor coefficients of ``h`` at the zero, ``T_low`` a lower
+    bound of ``T`` on [0, 1]; ``line``, ``line_rates`` as given to :func:`flow`.
+    """
     t_R: float
     side: float
     d: float
-    G: object
-    rates: object
+    zero: float | None
+    slope: float
+    sink: float
+    T: Chebyshev
+    h3: tuple
+    T_low: float
+    line: tuple
+    line_rates: object
+
+    def speed(self, eta, st, ct):
+        """``G`` at ``eta`` with ``sin, cos`` of its angle ``st, ct`` given. [-]"""
+        (za, zb), (_, rb), c = self.line
+        return self.d * self.line_rates(za, rb, eta, c, _given(st), _given(ct))[0]
+
+    def phi(self, zeta, sgn=1.0):
+        """The time function at ``zeta`` (``sgn`` the side of the zero). [-]"""
+        if self.zero is None:
+            return self.T(zeta)
+        return zeta / self.slope + self.T(self.zero + sgn * np.exp(zeta))
+
+    def kappa(self, eta, G):
+        """``d tau / d zeta``: ``1/G``, or ``(eta - z)/G`` towards a zero. [-]"""
+        if self.zero is None:
+            return 1.0 / G
+        dz = eta - self.zero
+        h0, h1, h2 = self.h3
+        near = 1.0 / self.slope + dz * (h0 + dz * (h1 + dz * h2))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(np.abs(dz) < NEAR, near, dz / G)
 
 
 def flow(line, line_rates, d, rtol, count):
-    """Master solutions of the characteristics of a line piece, or None where the flow does not
-    apply (``r_b = 0``, ``F`` not finite, more than one zero of ``F``, a repelling one).
+    """The time function of the characteristics of a line piece, or None where the flow does not
+    apply (``r_b = 0``, ``F`` not finite, more than one zero of ``F``, a repelling one, one within
+    0.02 of an end of the arcs, a fit that does not converge).
 
     Parameters
     ----------
@@ -135,8 +142,8 @@ def flow(line, line_rates, d, rtol, count):
     d : {1.0, -1.0}
         Direction of travel in ``u = ln|t - t_R|``. [-]
     rtol : float
-        The tracer's relative tolerance; the master solutions use a thousandth of it (at least
-        1e-13). [-]
+        The tracer's relative tolerance (unused by the fits, which are converged to round-off).
+        [-]
     count : callable
         Called once per rate evaluation (the tracer's budget).
 
@@ -149,127 +156,95 @@ def flow(line, line_rates, d, rtol, count):
     if rb == 0.0 or not all(math.isfinite(v) for v in (za, zb, ra, rb)):
         return None
     t_R = -ra / rb
-
-    def rates(x, eta):   # x = t - t_R: vel * x, P * x, Q * x
-        vel, P, Q = line_rates(za + zb * t_R + zb * x, rb * x, eta, c)
-        return vel * x, P * x, Q * x
+    base = ((za + zb * t_R, zb), (ra, rb), c)
 
     def G(eta):   # d F(eta), at t - t_R = 1 (any label: F is autonomous)
-        return d * line_rates(za + zb * (t_R + 1.0), rb, eta, c)[0]
-
-    def g_scalar(e):
         count()
-        v = line_rates(za + zb * (t_R + 1.0), rb, min(max(e, 1e-12), 1.0), c, math.sin,
-                       math.cos)[0]
-        return d * v
+        return d * line_rates(za, rb, eta, c)[0]
 
-    count()
     e = np.linspace(0.0, 1.0, SAMPLES)
     g = G(np.maximum(e, 1e-12))
-    if not np.all(np.isfinite(g)):
+    if not np.all(np.isfinite(g)) or not np.any(g):
         return None
-    scale = float(np.max(np.abs(g)))
-    if scale == 0.0:
-        return None
-    small = np.abs(g) <= 1e-12 * scale
-    if small[1:-1].any():
-        return None   # a zero of a sample inside: degenerate, left to DOP853
     sgn = np.sign(g)
-    inner = sgn[~small]
-    if np.count_nonzero(inner[1:] != inner[:-1]) > 1:
-        return None   # more than one zero
-    zero = None
-    if small[0] or small[-1]:
-        if small[0] and small[-1]:
-            return None
-        zero = 0.0 if small[0] else 1.0
-        if (zero == 0.0 and inner[0] > 0) or (zero == 1.0 and inner[0] < 0):
-            return None   # repelling
-    elif inner[0] != inner[-1]:
-        if inner[0] < 0:
+    if np.any(sgn == 0.0) or np.count_nonzero(sgn[1:] != sgn[:-1]) > 1:
+        return None   # a zero on a sample, or more than one zero
+    zero, slope, h3 = None, 0.0, (0.0, 0.0, 0.0)
+    if sgn[0] != sgn[-1]:
+        if sgn[0] < 0:
             return None   # G < 0 left of the zero, > 0 right: repelling
         k = int(np.nonzero(sgn[1:] != sgn[:-1])[0][0])
-        zero = brentq(lambda x: g_scalar(x), e[k], e[k + 1], xtol=1e-16, rtol=1e-15)
-    mtol = max(1e-3 * rtol, 1e-13)
-    if zero is None:
-        src, sink = (1.0, 0.0) if inner[0] < 0 else (0.0, 1.0)
-        ivs = [_master(g_scalar, src, sink, None, 0.0, mtol)]
-    else:
+        zero = brentq(lambda x: float(G(np.array([x]))[0]), e[k], e[k + 1], xtol=1e-16,
+                      rtol=1e-15)
+        if not 0.02 < zero < 0.98:
+            return None
         count()
-        h = 1e-20   # the slope by a complex step (exact to round-off)
-        slope = float(np.imag(G(np.array([zero + 1j * h]))[0]) / h)
+        slope = float(np.imag(d * line_rates(za, rb, np.array([zero + 1e-20j]), c)[0])[0]) / 1e-20
         if not slope < 0.0:
             return None
-        ivs = [_master(g_scalar, src, zero, zero, slope, mtol)
-               for src in (0.0, 1.0) if src != zero]
-    if any(iv is None for iv in ivs):
-        return None
-    return Flow(ivs, t_R, 1.0 if rb > 0.0 else -1.0, d, G, rates)
-
-
-def _master(g, src, sink, zero, slope, mtol):
-    """One master solution from the arcs' end ``src`` to ``sink`` (an end, or within ``TAIL`` of
-    the attracting zero ``zero``); None if DOP853 fails."""
-    if zero is None:
-        def ev(tau, y):
-            return y[0] - sink
-    else:
-        delta = min(TAIL, 0.5 * abs(zero - src))
-        stop = zero - delta if src < zero else zero + delta
-
-        def ev(tau, y):
-            return y[0] - stop
-    ev.terminal = True
-    sol = solve_ivp(lambda tau, y: np.array([g(float(y[0]))]), (0.0, 1e6), np.array([src]),
-                    method="DOP853", rtol=mtol, atol=mtol, dense_output=True, events=ev)
-    if sol.status != 1 or not np.all(np.isfinite(sol.y)):
-        return None
-    tau_end = float(sol.t_events[0][0])
-    eta_end = float(sol.y_events[0][0][0]) if zero is not None else float(sink)
-    lo, hi = min(src, sink), max(src, sink)
-    return Interval(lo, hi, DenseOutput(sol.sol), (sol.t, sol.y[0]), tau_end, eta_end, zero,
-                    slope)
-
-
-def _start(fl, iv, eta0, count):
-    """``tau`` of the characteristics starting at ``eta0`` on the master solution ``iv``:
-    inverted by Newton-Raphson (``d tau / d eta = 1 / G``; in ``ln|eta - z|`` towards a zero),
-    the linear tail beyond its end; ``inf`` on the zero itself."""
-    kt, ke = iv.knots
-    z = iv.zero
-    if z is None:
-        order = np.argsort(ke)
-        tau = np.interp(eta0, ke[order], kt[order])
-        for _ in range(8):
-            count()
-            e = iv.sol(tau)
-            step = (eta0 - e) / fl.G(np.maximum(e, 1e-12))
-            tau = np.clip(tau + step, 0.0, iv.tau_end)
-            if np.all(np.abs(eta0 - iv.sol(tau)) <= 1e-15):
-                break
-        return tau
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = (eta0 - z) / (iv.eta_end - z)
-        lr = np.log(ratio)
-        tail = np.where(ratio > 0.0, iv.tau_end + lr / iv.slope, np.inf)
-    body = ratio > 1.0    # farther from the zero than the master's end
-    if not body.any():
-        return tail
-    e0 = eta0[body]
-    psi0 = np.log(np.abs(e0 - z))
-    kp = np.log(np.maximum(np.abs(ke - z), 1e-300))     # decreasing along the knots
-    tau = np.interp(-psi0, -kp, kt)
-    for _ in range(8):
-        count()
-        e = iv.sol(tau)
-        de = e - z
-        step = (psi0 - np.log(np.abs(de))) * de / fl.G(np.maximum(e, 1e-12))
-        tau = np.clip(tau + step, 0.0, iv.tau_end)
-        if np.all(np.abs(e0 - iv.sol(tau)) <= 1e-15):
+    for deg in FIT_DEGREES:
+        n = deg + 1
+        if zero is not None:   # the number of nodes whose nearest to the zero is farthest
+            n = max(range(n, n + 8), key=lambda m: float(np.min(np.abs(
+                0.5 - 0.5 * np.cos((2 * np.arange(m) + 1) * np.pi / (2 * m)) - zero))))
+        x = 0.5 - 0.5 * np.cos((2 * np.arange(n) + 1) * np.pi / (2 * n))
+        vals = 1.0 / G(x)
+        if zero is not None:
+            vals -= 1.0 / (slope * (x - zero))
+        fit = Chebyshev.fit(x, vals, n - 1, domain=[0.0, 1.0])
+        coef = np.abs(fit.coef)
+        if np.all(np.isfinite(coef)) and np.max(coef[-4:]) <= 1e-14 * np.max(coef):
             break
-    tail[body] = tau
-    return tail
+    else:
+        return None
+    T = fit.integ(lbnd=0.0)
+    if zero is not None:
+        dh = fit.deriv()
+        h3 = (float(fit(zero)), float(dh(zero)), 0.5 * float(dh.deriv()(zero)))
+        sink = zero
+    else:
+        sink = 1.0 if sgn[0] > 0 else 0.0
+    T_low = float(np.min(T(np.linspace(0.0, 1.0, 257)))) - 1e-3 * (1.0 + float(np.max(coef)))
+    return Flow(t_R, 1.0 if rb > 0.0 else -1.0, d, zero, slope, sink, T, h3, T_low, base,
+                line_rates)
 
+
+def _end(fl, zeta0, sgn, dtau):
+    """``zeta`` after the time ``dtau`` from ``zeta0``: ``phi(zeta) = phi(zeta0) + dtau`` by
+    Newton-Raphson kept in a bracket (bisection where a step leaves it); NaN where the
+    characteristic would leave the arcs."""
+    target = fl.phi(zeta0, sgn) + dtau
+    if fl.zero is None:   # phi monotone between zeta0 and the sink
+        lo, hi = np.minimum(zeta0, fl.sink), np.maximum(zeta0, fl.sink)
+        rise = 1.0 if fl.sink > 0.5 else -1.0    # phi increases towards the sink
+        leave = dtau > (fl.phi(np.full(zeta0.shape, fl.sink)) - fl.phi(zeta0)) * (1.0 + 1e-12)
+        x = zeta0.copy()
+    else:   # phi decreasing in zeta, below zeta0: f(lo) >= 0 >= f(zeta0)
+        rise = -1.0
+        lo = np.minimum(zeta0, fl.slope * (target - fl.T_low)) - 1.0
+        hi = zeta0.copy()
+        leave = np.zeros(zeta0.shape, dtype=bool)
+        x = np.clip(fl.slope * (target - fl.T(fl.zero)), lo, hi)
+    scale = 1.0 + np.abs(target)
+    for _ in range(80):
+        f = rise * (fl.phi(x, sgn) - target)     # increasing in x
+        lo = np.where(f < 0.0, x, lo)
+        hi = np.where(f > 0.0, x, hi)
+        if fl.zero is None:
+            dphi = fl.T.deriv()(x)
+        else:
+            eta = fl.zero + sgn * np.exp(x)
+            dz = eta - fl.zero
+            dphi = 1.0 / fl.slope + dz * fl.T.deriv()(eta)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = x - f / (rise * dphi)
+        inside = (step > lo) & (step < hi) & np.isfinite(step)
+        new = np.where(inside, step, 0.5 * (lo + hi))
+        done = np.abs(new - x) <= 1e-15 * (1.0 + np.abs(x))
+        x = new
+        if np.all(done | (np.abs(f) <= 1e-15 * scale)):
+            break
+    return np.where(leave, np.nan, x)
 
 def trace(fl, x0, eta0, lnG0, J0, rtol, j_scale, count, x1=None):
     """``eta, ln G, J`` at the end of the characteristics from ``(t0, eta0)`` to the labels
@@ -285,7 +260,8 @@ def trace(fl, x0, eta0, lnG0, J0, rtol, j_scale, count, x1=None):
     eta0, lnG0, J0 : numpy.ndarray
         Start values: [-], [-], [Pa].
     rtol : float
-        Tolerance of ``ln G`` (absolute) and of ``J`` (relative to ``j_scale + |J|``). [-]
+        Tolerance of ``ln G`` and ``u`` (absolute) and of ``J`` (relative to
+        ``j_scale + |J|``). [-]
     j_scale : float
         The stress scale of the tolerance on ``J``. [Pa]
     count : callable
@@ -301,84 +277,94 @@ def trace(fl, x0, eta0, lnG0, J0, rtol, j_scale, count, x1=None):
         Traced here.
     """
     n = eta0.size
-    u0 = np.log(np.abs(x0)) if n else np.empty(0)
-    ok = (np.sign(x0) == fl.side) & np.isfinite(u0)
-    k_iv = np.zeros(n, dtype=int)
-    if len(fl.intervals) == 2:    # which side of the zero
-        k_iv[eta0 > fl.intervals[0].zero] = 1
-    tau0 = np.zeros(n)
-    span = np.zeros(n)
-    for k, iv in enumerate(fl.intervals):
-        sel = np.nonzero(k_iv == k)[0]
-        if sel.size:
-            tau0[sel] = _start(fl, iv, eta0[sel], count)
-            if x1 is None:   # to the inner end: the master must end there
-                span[sel] = iv.tau_end - tau0[sel] if iv.zero is None and iv.eta_end == 0.0 \
-                    else np.nan
-    if x1 is not None:
-        with np.errstate(divide="ignore", invalid="ignore"):
-            span = fl.d * (np.log(np.abs(x1)) - u0)
-        ok &= (np.sign(x1) == fl.side)
-        ends = np.array([iv.tau_end if iv.zero is None else np.inf for iv in fl.intervals])
-        ok &= tau0 + span <= ends[k_iv] * (1.0 + 1e-12) + 1e-12   # not off the arcs
-    ok &= np.isfinite(span) & (span >= 0.0) & (np.isfinite(tau0) | (x1 is not None))
-    L, Jend = _quadrature(fl, np.nonzero(ok)[0], u0, tau0, span, k_iv, rtol, j_scale, count, ok)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u0 = np.log(np.abs(x0))
+        ok = (np.sign(x0) == fl.side) & np.isfinite(u0)
+        if fl.zero is None:
+            sgn, zeta0 = np.ones(n), eta0.astype(float)
+        else:
+            sgn = np.where(eta0 > fl.zero, 1.0, -1.0)
+            zeta0 = np.log(np.abs(eta0 - fl.zero))
+        ok &= np.isfinite(zeta0)
+        zeta0 = np.where(ok, zeta0, 0.5)
+        if x1 is None:    # to the inner end: G < 0 on the arcs
+            if fl.zero is not None or fl.sink != 0.0:
+                ok[:] = False
+            zeta1 = np.zeros(n)
+            dtau = fl.phi(zeta1) - fl.phi(zeta0)
+        else:
+            ok &= np.sign(x1) == fl.side
+            dtau = fl.d * (np.log(np.abs(x1)) - u0)
+            ok &= np.isfinite(dtau) & (dtau >= 0.0)
+            dtau = np.where(ok, dtau, 0.0)
+            zeta1 = _end(fl, zeta0, sgn, dtau)
+            zeta1 = np.where(dtau == 0.0, zeta0, zeta1)
+        ok &= np.isfinite(zeta1)
+    L, Jend = _quadrature(fl, np.nonzero(ok)[0], u0, zeta0, zeta1, sgn, rtol, j_scale, count,
+                          ok)
     lnG = np.where(ok, lnG0 + L, np.nan)
     with np.errstate(over="ignore", invalid="ignore"):
         J = np.where(ok, J0 * np.exp(-L) + Jend, np.nan)
-    if x1 is not None:
-        end = np.full(n, np.nan)
-        for k, iv in enumerate(fl.intervals):
-            sel = np.nonzero(ok & (k_iv == k))[0]
-            end[sel] = iv.eta(tau0[sel] + span[sel])
-        zero_span = ok & (span == 0.0)
-        end[zero_span] = eta0[zero_span]
-    else:
-        end = fl.side * np.exp(u0 + fl.d * span)
+        if x1 is not None:
+            end = zeta1 if fl.zero is None else fl.zero + sgn * np.exp(zeta1)
+            end = np.where(dtau == 0.0, eta0, end)
+        else:
+            end = fl.side * np.exp(u0 + fl.d * dtau)
     ok &= np.isfinite(lnG) & np.isfinite(J) & np.isfinite(end)
     return end, lnG, J, ok
 
 
-def _quadrature(fl, idx, u0, tau0, span, k_iv, rtol, j_scale, count, ok):
+def _quadrature(fl, idx, u0, zeta0, zeta1, sgn, rtol, j_scale, count, ok):
     """``L_1 = int p du`` and ``int q exp(L - L_1) du`` of the characteristics ``idx`` on
-    adaptive panels (the unconverged ones cleared in ``ok``)."""
+    adaptive panels in ``zeta`` (the unconverged ones cleared in ``ok``)."""
     n = u0.size
     L, Jend = np.zeros(n), np.zeros(n)
     x, C, w, T = panel_rule()
+    (za, zb), (_, rb), c = fl.line
+    tha, turn = c[0], c[1]
     rows = []   # (characteristic, panel start, dL, b)
-    ch, a, b = idx, np.zeros(idx.size), span[idx]
+    ch, a, b, ua = idx, zeta0[idx], zeta1[idx], u0[idx]
     for _ in range(MAX_ROUNDS):
         if ch.size == 0:
             break
         count()
         hw = 0.5 * (b - a)
-        s = (a + hw)[:, None] + hw[:, None] * x[None, :]     # offsets in tau from the start
-        eta = np.empty(s.shape)
-        for k, iv in enumerate(fl.intervals):
-            m = k_iv[ch] == k
-            if m.any():
-                eta[m] = iv.eta(tau0[ch[m], None] + s[m])
-        xs = fl.side * np.exp(u0[ch, None] + fl.d * s)
-        _, p, q = fl.rates(xs, np.minimum(np.maximum(eta, 1e-12), 1.0))
-        p *= fl.d
-        q *= fl.d
+        z = (a + hw)[:, None] + hw[:, None] * x[None, :]
+        eta = z if fl.zero is None else fl.zero + sgn[ch, None] * np.exp(z)
+        ec = np.minimum(np.maximum(eta, 1e-12), 1.0)
+        th = ec * turn + tha
+        st, ct = np.sin(th), np.cos(th)
+        kap = fl.kappa(ec, fl.speed(ec, st, ct))
+        u = ua[:, None] + (fl.d * hw)[:, None] * (kap @ C.T)
+        xs = fl.side * np.exp(u)
+        _, P, Q = fl.line_rates(za + zb * xs, rb * xs, ec, c, _given(st), _given(ct))
+        dk = fl.d * kap * xs
+        p, q = dk * P, dk * Q
         Lloc = (p @ C.T) * hw[:, None]
         dL = Lloc[:, -1]
         with np.errstate(over="ignore", invalid="ignore"):
             gq = q * np.exp(Lloc - dL[:, None])
         bJ = (gq @ w) * hw
-        eL = np.abs(p @ T).sum(axis=1) * np.abs(hw)
-        eJ = np.abs(gq @ T).sum(axis=1) * np.abs(hw)
-        good = (eL <= 0.1 * rtol) & (eJ <= 0.1 * rtol * (j_scale + np.abs(bJ)))
-        bad_value = ~np.isfinite(dL) | ~np.isfinite(bJ)
-        if bad_value.any():
-            ok[ch[bad_value]] = False
-            good &= ~bad_value
-        rows.append((ch[good], a[good], dL[good], bJ[good]))
-        split = ~good & ~bad_value
-        mid = a + hw
-        ch = np.concatenate([ch[split], ch[split]])
-        a, b = np.concatenate([a[split], mid[split]]), np.concatenate([mid[split], b[split]])
+        ah = np.abs(hw)
+        eL = np.abs(p @ T).sum(axis=1) * ah
+        eJ = np.abs(gq @ T).sum(axis=1) * ah
+        eu = np.abs(kap @ T).sum(axis=1) * ah
+        good = (eL <= 0.1 * rtol) & (eu <= 0.1 * rtol) & (
+            eJ <= 0.1 * rtol * (j_scale + np.abs(bJ)))
+        bad = ~np.isfinite(dL) | ~np.isfinite(bJ) | ~np.isfinite(u[:, -1])
+        if bad.any():
+            ok[ch[bad]] = False
+            good &= ~bad
+        rows.append((ch[good], a[good] * np.sign(hw[good] + 0.0), dL[good], bJ[good]))
+        split = ~good & ~bad
+        zm = a + hw
+        # the right halves start where the time function puts them (the parent's own
+        # running integral is not converged)
+        cs = ch[split]
+        u_mid = u0[cs] + fl.d * (fl.phi(zm[split], sgn[cs]) - fl.phi(zeta0[cs], sgn[cs]))
+        ua = np.concatenate([ua[split], u_mid])
+        ch = np.concatenate([cs, cs])
+        a, b = np.concatenate([a[split], zm[split]]), np.concatenate([zm[split], b[split]])
     if ch.size:
         ok[ch] = False
     if not rows:
