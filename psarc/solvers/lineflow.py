@@ -42,14 +42,17 @@ from scipy.optimize import brentq
 
 #: Chebyshev-Lobatto points of a panel. [-]
 PANEL_POINTS = 17
+#: Tolerance of a panel's error estimate (its last two Chebyshev coefficients), relative to the
+#: tracer's. [-]
+SAFETY = 0.1
 #: Rounds of panel halving before a characteristic is handed to DOP853. [-]
 MAX_ROUNDS = 30
 #: Samples of ``F`` on [0, 1] for its zeros. [-]
 SAMPLES = 129
 #: Degrees of the Chebyshev fits of ``1/F`` (or ``h``) tried, lowest first. [-]
-FIT_DEGREES = (48, 96, 192)
-#: ``|eta - z|`` below which ``(eta - z)/F`` is taken from ``h``'s Taylor series at ``z``. [-]
-NEAR = 1e-3
+FIT_DEGREES = (32, 64, 128, 256)
+#: Radius of the circle about a zero of ``F`` on which its Taylor series is taken. [-]
+RING = 0.02
 
 
 @functools.lru_cache(maxsize=4)
@@ -76,9 +79,18 @@ def panel_rule(n: int = PANEL_POINTS):
     return x, C, C[-1].copy(), Vinv[-2:].T.copy()
 
 
-def _given(values):
-    """A stand-in for ``numpy.sin`` or ``cos`` returning values already computed."""
-    return lambda _: values
+@dataclass
+class Branch:
+    """``eta`` as a Chebyshev series ``E`` of the coordinate ``v`` of a characteristic on one
+    side of the zero: ``v = T(eta)`` (no zero; it advances by the time travelled) or
+    ``v = |eta - z| exp(F'(z) H(eta))`` (multiplied by ``exp(F'(z) time)``), on ``[lo, hi]``."""
+    coef: np.ndarray
+    lo: float
+    hi: float
+
+    def eta(self, v):
+        """``eta`` at the coordinates ``v``. [-]"""
+        return _cheb.chebval((2.0 * v - (self.lo + self.hi)) / (self.hi - self.lo), self.coef)
 
 
 @dataclass
@@ -88,9 +100,10 @@ class Flow:
 
     Attributes: ``t_R`` [m]; ``side`` the sign of ``t - t_R`` on the piece; ``zero`` the
     attracting zero of ``G`` (None: ``G`` of one sign, the characteristics reach the end
-    ``sink`` of the arcs), ``slope = G'(zero)``; ``T`` the Chebyshev series of ``int 1/G``
-    (or of ``int h``), ``h3`` the Taylor coefficients of ``h`` at the zero, ``T_low`` a lower
-    bound of ``T`` on [0, 1]; ``line``, ``line_rates`` as given to :func:`flow`.
+    ``sink`` of the arcs), ``slope = G'(zero)``; ``fit`` the Chebyshev series of ``1/G`` (or
+    of ``h``) in ``eta``, ``H`` its integral from 0; ``branches`` the :class:`Branch` of each
+    side (``-1``, ``1``; one, ``1``, without a zero); ``line``, ``line_rates`` as given to
+    :func:`flow`.
     """
     t_R: float
     side: float
@@ -98,32 +111,66 @@ class Flow:
     zero: float | None
     slope: float
     sink: float
-    T: Chebyshev
-    h3: tuple
-    T_low: float
+    fit: Chebyshev
+    H: Chebyshev
+    branches: dict
     line: tuple
     line_rates: object
 
-    def speed(self, eta, st, ct):
-        """``G`` at ``eta`` with ``sin, cos`` of its angle ``st, ct`` given. [-]"""
-        (za, zb), (_, rb), c = self.line
-        return self.d * self.line_rates(za, rb, eta, c, _given(st), _given(ct))[0]
-
-    def phi(self, zeta, sgn=1.0):
-        """The time function at ``zeta`` (``sgn`` the side of the zero). [-]"""
+    def coord(self, eta, sgn):
+        """The coordinate ``v`` of :class:`Branch` at ``eta`` (``sgn`` the side). [-]"""
         if self.zero is None:
-            return self.T(zeta)
-        return zeta / self.slope + self.T(self.zero + sgn * np.exp(zeta))
+            return self.H(eta)
+        return np.abs(eta - self.zero) * np.exp(self.slope * self.H(eta))
 
-    def kappa(self, eta, G):
-        """``d tau / d zeta``: ``1/G``, or ``(eta - z)/G`` towards a zero. [-]"""
-        if self.zero is None:
-            return 1.0 / G
-        dz = eta - self.zero
-        h0, h1, h2 = self.h3
-        near = 1.0 / self.slope + dz * (h0 + dz * (h1 + dz * h2))
+    def advance(self, v0, s):
+        """The coordinate after the time ``s`` from ``v0``. [-]"""
+        return v0 + s if self.zero is None else v0 * np.exp(self.slope * s)
+
+
+def _fit(f, lo, hi, degrees):
+    """Chebyshev series of ``f`` on ``[lo, hi]`` at first-kind points, the lowest degree of
+    ``degrees`` whose last four coefficients are below 1e-13 of the largest; None if none."""
+    for deg in degrees:
+        n = deg + 1
+        x = 0.5 * (lo + hi) - 0.5 * (hi - lo) * np.cos((2 * np.arange(n) + 1) * np.pi / (2 * n))
+        vals = f(x)
+        if not np.all(np.isfinite(vals)):
+            return None
+        fit = Chebyshev.fit(x, vals, deg, domain=[lo, hi])
+        coef = np.abs(fit.coef)
+        if np.max(coef[-4:]) <= 1e-13 * np.max(coef):
+            return fit
+    return None
+
+
+def _invert(fl, v, sgn, lo, hi):  # noqa: ARG001 (sgn: the side, implied by lo and hi)
+    """``eta`` in ``[lo, hi]`` with ``coord(eta) = v`` (monotone): Newton-Raphson kept in the
+    bracket (bisection where a step leaves it)."""
+    if fl.zero is None:
+        def f(e):
+            return fl.H(e) - v, fl.fit(e)
+    else:
+        lv = np.log(v)
+
+        def f(e):
+            dz = e - fl.zero
+            return (np.log(np.abs(dz)) + fl.slope * fl.H(e) - lv,
+                    1.0 / dz + fl.slope * fl.fit(e))
+    rise = 1.0 if float(f(np.array([hi]))[0][0]) > float(f(np.array([lo]))[0][0]) else -1.0
+    a, b = np.full(v.shape, lo), np.full(v.shape, hi)
+    e = 0.5 * (a + b)
+    for _ in range(200):
+        val, der = f(e)
+        val *= rise
+        a, b = np.where(val < 0.0, e, a), np.where(val > 0.0, e, b)
         with np.errstate(divide="ignore", invalid="ignore"):
-            return np.where(np.abs(dz) < NEAR, near, dz / G)
+            step = e - val / (rise * der)
+        new = np.where((step > a) & (step < b), step, 0.5 * (a + b))
+        if np.all(np.abs(new - e) <= 4e-16):
+            return new
+        e = new
+    return None
 
 
 def flow(line, line_rates, d, rtol, count):
@@ -142,8 +189,7 @@ def flow(line, line_rates, d, rtol, count):
     d : {1.0, -1.0}
         Direction of travel in ``u = ln|t - t_R|``. [-]
     rtol : float
-        The tracer's relative tolerance (unused by the fits, which are converged to round-off).
-        [-]
+        The tracer's relative tolerance (the fits are converged to round-off instead). [-]
     count : callable
         Called once per rate evaluation (the tracer's budget).
 
@@ -169,7 +215,7 @@ def flow(line, line_rates, d, rtol, count):
     sgn = np.sign(g)
     if np.any(sgn == 0.0) or np.count_nonzero(sgn[1:] != sgn[:-1]) > 1:
         return None   # a zero on a sample, or more than one zero
-    zero, slope, h3 = None, 0.0, (0.0, 0.0, 0.0)
+    zero, slope = None, 0.0
     if sgn[0] != sgn[-1]:
         if sgn[0] < 0:
             return None   # G < 0 left of the zero, > 0 right: repelling
@@ -182,69 +228,45 @@ def flow(line, line_rates, d, rtol, count):
         slope = float(np.imag(d * line_rates(za, rb, np.array([zero + 1e-20j]), c)[0])[0]) / 1e-20
         if not slope < 0.0:
             return None
-    for deg in FIT_DEGREES:
-        n = deg + 1
-        if zero is not None:   # the number of nodes whose nearest to the zero is farthest
-            n = max(range(n, n + 8), key=lambda m: float(np.min(np.abs(
-                0.5 - 0.5 * np.cos((2 * np.arange(m) + 1) * np.pi / (2 * m)) - zero))))
-        x = 0.5 - 0.5 * np.cos((2 * np.arange(n) + 1) * np.pi / (2 * n))
-        vals = 1.0 / G(x)
-        if zero is not None:
-            vals -= 1.0 / (slope * (x - zero))
-        fit = Chebyshev.fit(x, vals, n - 1, domain=[0.0, 1.0])
-        coef = np.abs(fit.coef)
-        if np.all(np.isfinite(coef)) and np.max(coef[-4:]) <= 1e-14 * np.max(coef):
-            break
+
+        # Taylor coefficients of G at the zero from a circle of radius RING (G is analytic):
+        # near the zero h = -(sum_k>=2 a_k d^(k-2)) / (a_1 (a_1 + sum_k>=2 a_k d^(k-1))) with
+        # no cancellation
+        m = 32
+        ring = RING * np.exp(2j * np.pi * np.arange(m) / m)
+        count()
+        a = np.fft.fft(d * line_rates(za, rb, zero + ring, c)[0]) / m / RING ** np.arange(m)
+        a = np.real(a[:m // 2])
+
+        def h(x):   # 1/G - 1/(G'(x - z))
+            dz = x - zero
+            with np.errstate(divide="ignore", invalid="ignore"):
+                v = 1.0 / G(x) - 1.0 / (slope * dz)
+            near = np.abs(dz) < 0.5 * RING
+            if near.any():
+                dn = dz[near]
+                hi = np.polyval(a[:1:-1], dn)           # sum_k>=2 a_k d^(k-2)
+                v[near] = -hi / (slope * (slope + dn * hi))
+            return v
+        fit = _fit(h, 0.0, 1.0, FIT_DEGREES)
     else:
+        fit = _fit(lambda x: 1.0 / G(x), 0.0, 1.0, FIT_DEGREES)
+    if fit is None:
         return None
-    T = fit.integ(lbnd=0.0)
-    if zero is not None:
-        dh = fit.deriv()
-        h3 = (float(fit(zero)), float(dh(zero)), 0.5 * float(dh.deriv()(zero)))
-        sink = zero
-    else:
-        sink = 1.0 if sgn[0] > 0 else 0.0
-    T_low = float(np.min(T(np.linspace(0.0, 1.0, 257)))) - 1e-3 * (1.0 + float(np.max(coef)))
-    return Flow(t_R, 1.0 if rb > 0.0 else -1.0, d, zero, slope, sink, T, h3, T_low, base,
-                line_rates)
+    fl = Flow(t_R, 1.0 if rb > 0.0 else -1.0, d, zero, slope,
+              zero if zero is not None else (1.0 if sgn[0] > 0 else 0.0), fit,
+              fit.integ(lbnd=0.0), {}, base, line_rates)
+    sides = ((1.0, zero, 1.0), (-1.0, 0.0, zero)) if zero is not None else ((1.0, 0.0, 1.0),)
+    for sg, lo, hi in sides:
+        v_ends = fl.coord(np.array([lo, hi]), sg)
+        v_lo, v_hi = float(np.min(v_ends)), float(np.max(v_ends))
+        inv = _fit(functools.partial(_invert, fl, sgn=sg, lo=lo, hi=hi), v_lo, v_hi,
+                   (24, 48, 96, 192))
+        if inv is None:
+            return None
+        fl.branches[sg] = Branch(inv.coef, v_lo, v_hi)
+    return fl
 
-
-def _end(fl, zeta0, sgn, dtau):
-    """``zeta`` after the time ``dtau`` from ``zeta0``: ``phi(zeta) = phi(zeta0) + dtau`` by
-    Newton-Raphson kept in a bracket (bisection where a step leaves it); NaN where the
-    characteristic would leave the arcs."""
-    target = fl.phi(zeta0, sgn) + dtau
-    if fl.zero is None:   # phi monotone between zeta0 and the sink
-        lo, hi = np.minimum(zeta0, fl.sink), np.maximum(zeta0, fl.sink)
-        rise = 1.0 if fl.sink > 0.5 else -1.0    # phi increases towards the sink
-        leave = dtau > (fl.phi(np.full(zeta0.shape, fl.sink)) - fl.phi(zeta0)) * (1.0 + 1e-12)
-        x = zeta0.copy()
-    else:   # phi decreasing in zeta, below zeta0: f(lo) >= 0 >= f(zeta0)
-        rise = -1.0
-        lo = np.minimum(zeta0, fl.slope * (target - fl.T_low)) - 1.0
-        hi = zeta0.copy()
-        leave = np.zeros(zeta0.shape, dtype=bool)
-        x = np.clip(fl.slope * (target - fl.T(fl.zero)), lo, hi)
-    scale = 1.0 + np.abs(target)
-    for _ in range(80):
-        f = rise * (fl.phi(x, sgn) - target)     # increasing in x
-        lo = np.where(f < 0.0, x, lo)
-        hi = np.where(f > 0.0, x, hi)
-        if fl.zero is None:
-            dphi = fl.T.deriv()(x)
-        else:
-            eta = fl.zero + sgn * np.exp(x)
-            dz = eta - fl.zero
-            dphi = 1.0 / fl.slope + dz * fl.T.deriv()(eta)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            step = x - f / (rise * dphi)
-        inside = (step > lo) & (step < hi) & np.isfinite(step)
-        new = np.where(inside, step, 0.5 * (lo + hi))
-        done = np.abs(new - x) <= 1e-15 * (1.0 + np.abs(x))
-        x = new
-        if np.all(done | (np.abs(f) <= 1e-15 * scale)):
-            break
-    return np.where(leave, np.nan, x)
 
 def trace(fl, x0, eta0, lnG0, J0, rtol, j_scale, count, x1=None):
     """``eta, ln G, J`` at the end of the characteristics from ``(t0, eta0)`` to the labels
@@ -260,8 +282,7 @@ def trace(fl, x0, eta0, lnG0, J0, rtol, j_scale, count, x1=None):
     eta0, lnG0, J0 : numpy.ndarray
         Start values: [-], [-], [Pa].
     rtol : float
-        Tolerance of ``ln G`` and ``u`` (absolute) and of ``J`` (relative to
-        ``j_scale + |J|``). [-]
+        Tolerance of ``ln G`` (absolute) and of ``J`` (relative to ``j_scale + |J|``). [-]
     j_scale : float
         The stress scale of the tolerance on ``J``. [Pa]
     count : callable
@@ -277,94 +298,91 @@ def trace(fl, x0, eta0, lnG0, J0, rtol, j_scale, count, x1=None):
         Traced here.
     """
     n = eta0.size
+    sgn = np.ones(n) if fl.zero is None else np.where(eta0 < fl.zero, -1.0, 1.0)
     with np.errstate(divide="ignore", invalid="ignore"):
         u0 = np.log(np.abs(x0))
-        ok = (np.sign(x0) == fl.side) & np.isfinite(u0)
-        if fl.zero is None:
-            sgn, zeta0 = np.ones(n), eta0.astype(float)
-        else:
-            sgn = np.where(eta0 > fl.zero, 1.0, -1.0)
-            zeta0 = np.log(np.abs(eta0 - fl.zero))
-        ok &= np.isfinite(zeta0)
-        zeta0 = np.where(ok, zeta0, 0.5)
+        ok = (np.sign(x0) == fl.side) & np.isfinite(u0) & (eta0 >= 0.0) & (eta0 <= 1.0)
+        v0 = fl.coord(np.clip(eta0, 0.0, 1.0), sgn)
         if x1 is None:    # to the inner end: G < 0 on the arcs
             if fl.zero is not None or fl.sink != 0.0:
                 ok[:] = False
-            zeta1 = np.zeros(n)
-            dtau = fl.phi(zeta1) - fl.phi(zeta0)
+            span = -v0
         else:
             ok &= np.sign(x1) == fl.side
-            dtau = fl.d * (np.log(np.abs(x1)) - u0)
-            ok &= np.isfinite(dtau) & (dtau >= 0.0)
-            dtau = np.where(ok, dtau, 0.0)
-            zeta1 = _end(fl, zeta0, sgn, dtau)
-            zeta1 = np.where(dtau == 0.0, zeta0, zeta1)
-        ok &= np.isfinite(zeta1)
-    L, Jend = _quadrature(fl, np.nonzero(ok)[0], u0, zeta0, zeta1, sgn, rtol, j_scale, count,
-                          ok)
+            span = fl.d * (np.log(np.abs(x1)) - u0)
+            if fl.zero is None:   # not beyond the end of the arcs
+                b = fl.branches[1.0]
+                v1 = v0 + span
+                tol = 10.0 * rtol * (1.0 + max(abs(b.lo), abs(b.hi)))
+                ok &= (v1 >= b.lo - tol) & (v1 <= b.hi + tol)   # (to the corner: its error)
+        ok &= np.isfinite(span) & (span >= 0.0) & np.isfinite(v0)
+    span = np.where(ok, span, 0.0)
+    L, Jend = _quadrature(fl, np.nonzero(ok)[0], u0, v0, span, sgn, rtol, j_scale, count, ok)
     lnG = np.where(ok, lnG0 + L, np.nan)
     with np.errstate(over="ignore", invalid="ignore"):
         J = np.where(ok, J0 * np.exp(-L) + Jend, np.nan)
         if x1 is not None:
-            end = zeta1 if fl.zero is None else fl.zero + sgn * np.exp(zeta1)
-            end = np.where(dtau == 0.0, eta0, end)
+            end = _eta(fl, fl.advance(v0, span), sgn)
+            end = np.where(span == 0.0, eta0, end)
         else:
-            end = fl.side * np.exp(u0 + fl.d * dtau)
+            end = fl.side * np.exp(u0 + fl.d * span)
     ok &= np.isfinite(lnG) & np.isfinite(J) & np.isfinite(end)
     return end, lnG, J, ok
 
 
-def _quadrature(fl, idx, u0, zeta0, zeta1, sgn, rtol, j_scale, count, ok):
+def _eta(fl, v, sgn):
+    """``eta`` at the coordinates ``v`` (rows of ``sgn``'s sides). [-]"""
+    if fl.zero is None:
+        b = fl.branches[1.0]
+        return b.eta(np.clip(v, b.lo, b.hi))
+    out = np.empty(v.shape)
+    for sg, b in fl.branches.items():
+        m = sgn == sg
+        if m.any():
+            out[m] = b.eta(np.clip(v[m], b.lo, b.hi))
+    return out
+
+
+def _quadrature(fl, idx, u0, v0, span, sgn, rtol, j_scale, count, ok):
     """``L_1 = int p du`` and ``int q exp(L - L_1) du`` of the characteristics ``idx`` on
-    adaptive panels in ``zeta`` (the unconverged ones cleared in ``ok``)."""
+    adaptive panels in the time (the unconverged ones cleared in ``ok``)."""
     n = u0.size
     L, Jend = np.zeros(n), np.zeros(n)
-    x, C, w, T = panel_rule()
+    x, C, w, T = panel_rule(PANEL_POINTS)
     (za, zb), (_, rb), c = fl.line
-    tha, turn = c[0], c[1]
     rows = []   # (characteristic, panel start, dL, b)
-    ch, a, b, ua = idx, zeta0[idx], zeta1[idx], u0[idx]
+    ch, a, b = idx, np.zeros(idx.size), span[idx]
     for _ in range(MAX_ROUNDS):
         if ch.size == 0:
             break
         count()
         hw = 0.5 * (b - a)
-        z = (a + hw)[:, None] + hw[:, None] * x[None, :]
-        eta = z if fl.zero is None else fl.zero + sgn[ch, None] * np.exp(z)
-        ec = np.minimum(np.maximum(eta, 1e-12), 1.0)
-        th = ec * turn + tha
-        st, ct = np.sin(th), np.cos(th)
-        kap = fl.kappa(ec, fl.speed(ec, st, ct))
-        u = ua[:, None] + (fl.d * hw)[:, None] * (kap @ C.T)
-        xs = fl.side * np.exp(u)
-        _, P, Q = fl.line_rates(za + zb * xs, rb * xs, ec, c, _given(st), _given(ct))
-        dk = fl.d * kap * xs
-        p, q = dk * P, dk * Q
+        s = (a + hw)[:, None] + hw[:, None] * x[None, :]     # time from the start
+        sg = sgn[ch, None] * np.ones(x.size)
+        eta = _eta(fl, fl.advance(v0[ch, None], s), sg)
+        xs = fl.side * np.exp(u0[ch, None] + fl.d * s)
+        _, P, Q = fl.line_rates(za + zb * xs, rb * xs, np.minimum(np.maximum(eta, 1e-12), 1.0),
+                                c)
+        dx = fl.d * xs
+        p, q = dx * P, dx * Q
         Lloc = (p @ C.T) * hw[:, None]
         dL = Lloc[:, -1]
         with np.errstate(over="ignore", invalid="ignore"):
             gq = q * np.exp(Lloc - dL[:, None])
         bJ = (gq @ w) * hw
-        ah = np.abs(hw)
-        eL = np.abs(p @ T).sum(axis=1) * ah
-        eJ = np.abs(gq @ T).sum(axis=1) * ah
-        eu = np.abs(kap @ T).sum(axis=1) * ah
-        good = (eL <= 0.1 * rtol) & (eu <= 0.1 * rtol) & (
-            eJ <= 0.1 * rtol * (j_scale + np.abs(bJ)))
-        bad = ~np.isfinite(dL) | ~np.isfinite(bJ) | ~np.isfinite(u[:, -1])
+        eL = np.abs(p @ T).sum(axis=1) * hw
+        eJ = np.abs(gq @ T).sum(axis=1) * hw
+        good = (eL <= SAFETY * rtol) & (eJ <= SAFETY * rtol * (j_scale + np.abs(bJ)))
+        bad = ~np.isfinite(dL) | ~np.isfinite(bJ)
         if bad.any():
             ok[ch[bad]] = False
             good &= ~bad
-        rows.append((ch[good], a[good] * np.sign(hw[good] + 0.0), dL[good], bJ[good]))
+        rows.append((ch[good], a[good], dL[good], bJ[good]))
         split = ~good & ~bad
-        zm = a + hw
-        # the right halves start where the time function puts them (the parent's own
-        # running integral is not converged)
+        mid = a + hw
         cs = ch[split]
-        u_mid = u0[cs] + fl.d * (fl.phi(zm[split], sgn[cs]) - fl.phi(zeta0[cs], sgn[cs]))
-        ua = np.concatenate([ua[split], u_mid])
         ch = np.concatenate([cs, cs])
-        a, b = np.concatenate([a[split], zm[split]]), np.concatenate([zm[split], b[split]])
+        a, b = np.concatenate([a[split], mid[split]]), np.concatenate([mid[split], b[split]])
     if ch.size:
         ok[ch] = False
     if not rows:
