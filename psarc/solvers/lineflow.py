@@ -51,6 +51,8 @@ MAX_ROUNDS = 30
 SAMPLES = 129
 #: Degrees of the Chebyshev fits of ``1/F`` (or ``h``) tried, lowest first. [-]
 FIT_DEGREES = (32, 64, 128, 256)
+#: Degree of the pieces of :class:`Branch`. [-]
+BRANCH_DEGREE = 8
 #: Radius of the circle about a zero of ``F`` on which its Taylor series is taken. [-]
 RING = 0.02
 
@@ -81,16 +83,58 @@ def panel_rule(n: int = PANEL_POINTS):
 
 @dataclass
 class Branch:
-    """``eta`` as a Chebyshev series ``E`` of the coordinate ``v`` of a characteristic on one
-    side of the zero: ``v = T(eta)`` (no zero; it advances by the time travelled) or
-    ``v = |eta - z| exp(F'(z) H(eta))`` (multiplied by ``exp(F'(z) time)``), on ``[lo, hi]``."""
+    """``eta`` as piecewise polynomials (``pieces`` equal pieces of ``[lo, hi]``, the monomial
+    coefficients ``coef[k]`` of piece ``k`` in its variable on [-1, 1], highest first) of the
+    coordinate ``v`` of a characteristic on one side of the zero: ``v = T(eta)`` (no zero; it
+    advances by the time travelled) or ``v = |eta - z| exp(F'(z) H(eta))`` (multiplied by
+    ``exp(F'(z) time)``)."""
     coef: np.ndarray
     lo: float
     hi: float
 
+    def __post_init__(self):
+        self.cols = [np.ascontiguousarray(c) for c in self.coef.T]
+
     def eta(self, v):
-        """``eta`` at the coordinates ``v``. [-]"""
-        return _cheb.chebval((2.0 * v - (self.lo + self.hi)) / (self.hi - self.lo), self.coef)
+        """``eta`` at the coordinates ``v`` (Horner's rule on each point's piece). [-]"""
+        pieces = self.coef.shape[0]
+        y = (v - self.lo) * (pieces / (self.hi - self.lo))
+        k = np.clip(y.astype(np.intp), 0, pieces - 1)
+        y -= k
+        y *= 2.0
+        y -= 1.0    # the local variable in [-1, 1]
+        cols = self.cols
+        out = cols[0][k]
+        for col in cols[1:]:
+            out *= y
+            out += col[k]
+        return out
+
+
+def _branch(fl, sgn, lo, hi):
+    """The :class:`Branch` of the side ``sgn`` (``eta`` in ``[lo, hi]``): the fewest pieces of
+    degree ``BRANCH_DEGREE`` whose last two coefficients are below 1e-14; None if 128 are not
+    enough."""
+    v_ends = fl.coord(np.array([lo, hi]), sgn)
+    v_lo, v_hi = float(np.min(v_ends)), float(np.max(v_ends))
+    n = BRANCH_DEGREE + 1
+    xk = np.cos((2 * np.arange(n) + 1) * np.pi / (2 * n))
+    V = np.linalg.inv(_cheb.chebvander(xk, n - 1))
+    for pieces in (8, 16, 32, 64, 128):
+        edges = np.linspace(v_lo, v_hi, pieces + 1)
+        v = 0.5 * (edges[:-1, None] + edges[1:, None]) + 0.5 * np.diff(edges)[:, None] * xk
+        e = _invert(fl, v.ravel(), sgn, lo, hi)
+        if e is None:
+            return None
+        coef = e.reshape(pieces, n) @ V.T
+        if np.all(np.isfinite(coef)) and np.max(np.abs(coef[:, -2:])) <= 1e-14:
+            # monomials, highest first, for Horner's rule (degree 8: at most 2^7 times the
+            # Chebyshev coefficients)
+            mono = np.zeros((n, n))   # row k: the monomial coefficients of T_k
+            for row in range(n):
+                mono[row, :row + 1] = _cheb.cheb2poly(np.eye(n)[row])[:row + 1]
+            return Branch((coef @ mono)[:, ::-1], v_lo, v_hi)
+    return None
 
 
 @dataclass
@@ -144,32 +188,37 @@ def _fit(f, lo, hi, degrees):
     return None
 
 
-def _invert(fl, v, sgn, lo, hi):  # noqa: ARG001 (sgn: the side, implied by lo and hi)
+def _invert(fl, v, sgn, lo, hi):
     """``eta`` in ``[lo, hi]`` with ``coord(eta) = v`` (monotone): Newton-Raphson kept in the
     bracket (bisection where a step leaves it)."""
     if fl.zero is None:
         def f(e):
             return fl.H(e) - v, fl.fit(e)
     else:
-        lv = np.log(v)
+        with np.errstate(divide="ignore"):
+            lv = np.log(v)
 
         def f(e):
             dz = e - fl.zero
-            return (np.log(np.abs(dz)) + fl.slope * fl.H(e) - lv,
-                    1.0 / dz + fl.slope * fl.fit(e))
-    rise = 1.0 if float(f(np.array([hi]))[0][0]) > float(f(np.array([lo]))[0][0]) else -1.0
+            with np.errstate(divide="ignore", invalid="ignore"):
+                return (np.log(np.abs(dz)) + fl.slope * fl.H(e) - lv,
+                        1.0 / dz + fl.slope * fl.fit(e))
+    # the start: interpolated in a table of the coordinate (monotone in eta)
+    grid = lo + (hi - lo) * 0.5 * (1.0 - np.cos(np.linspace(0.0, np.pi, 257)[1:-1]))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        key = fl.coord(grid, sgn)
+    rise = 1.0 if key[-1] > key[0] else -1.0
+    e = np.interp(rise * v, rise * key, grid)
     a, b = np.full(v.shape, lo), np.full(v.shape, hi)
-    e = 0.5 * (a + b)
-    for _ in range(200):
+    for _ in range(60):
         val, der = f(e)
         val *= rise
         a, b = np.where(val < 0.0, e, a), np.where(val > 0.0, e, b)
         with np.errstate(divide="ignore", invalid="ignore"):
             step = e - val / (rise * der)
-        new = np.where((step > a) & (step < b), step, 0.5 * (a + b))
-        if np.all(np.abs(new - e) <= 4e-16):
-            return new
-        e = new
+        if np.all(np.abs(step - e) <= 1e-15):
+            return step
+        e = np.where((step >= a) & (step <= b), step, 0.5 * (a + b))
     return None
 
 
@@ -258,13 +307,9 @@ def flow(line, line_rates, d, rtol, count):
               fit.integ(lbnd=0.0), {}, base, line_rates)
     sides = ((1.0, zero, 1.0), (-1.0, 0.0, zero)) if zero is not None else ((1.0, 0.0, 1.0),)
     for sg, lo, hi in sides:
-        v_ends = fl.coord(np.array([lo, hi]), sg)
-        v_lo, v_hi = float(np.min(v_ends)), float(np.max(v_ends))
-        inv = _fit(functools.partial(_invert, fl, sgn=sg, lo=lo, hi=hi), v_lo, v_hi,
-                   (24, 48, 96, 192))
-        if inv is None:
+        fl.branches[sg] = _branch(fl, sg, lo, hi)
+        if fl.branches[sg] is None:
             return None
-        fl.branches[sg] = Branch(inv.coef, v_lo, v_hi)
     return fl
 
 
@@ -463,3 +508,35 @@ def trace_part(flows, j, line, line_rates, ts, args, rtol, j_scale, count):
         ok &= np.isfinite(end)
     y[0], y[1], y[2] = end, lnG, J
     return y, np.nonzero(~ok)[0]
+
+
+def merge(got, parts, remake, rerun):
+    """The unknowns of the parts of :meth:`psarc.solvers.tracing.Tracer._line_batch`: those
+    :func:`trace_part` traced, the rest (its ``rest``) integrated again by DOP853.
+
+    Parameters
+    ----------
+    got : list of tuple
+        ``(y, rest)`` of :func:`trace_part` for each part.
+    parts : list of tuple
+        The parts ``(ts, y0, part, args)``.
+    remake : callable
+        ``remake(ts, args)``: the part of a subset of the characteristics.
+    rerun : callable
+        ``rerun(parts)``: their unknowns by DOP853, in one batch.
+
+    Returns
+    -------
+    numpy.ndarray
+        The unknowns at the end, the parts' in turn.
+    """
+    redo = [remake(p[0], [a[r] for a in p[3]]) for p, (_, r) in zip(parts, got, strict=True)
+            if r.size]
+    if redo:
+        y = rerun(redo)
+        k = 0
+        for y_part, r in got:
+            if r.size:
+                y_part[:, r] = y[:, k:k + r.size]
+                k += r.size
+    return np.concatenate([y_part for y_part, _ in got], axis=1)

@@ -30,8 +30,7 @@ MAX_EVALS = 6000
 #: ``delta |b/a|`` at the start of a characteristic on a pencil, traced in ``ln(t - t0 + delta)``:
 #: the ``eta`` it first sweeps across the arcs in (docs/theory-insert.md I-11). [-]
 GRADING = 0.3
-#: Line pieces traced as one autonomous flow (:mod:`psarc.solvers.lineflow`), DOP853 where it
-#: does not apply; False: DOP853 everywhere (the reference of the tests).
+#: Line pieces by the flow of :mod:`psarc.solvers.lineflow` (False: by DOP853, the tests' reference)
 LINE_FLOW = True
 
 
@@ -348,8 +347,7 @@ class Tracer:
         lnG0, J0 : numpy.ndarray
             ``ln G`` [-] and ``J`` [Pa] at ``t0``.
         flow : bool, optional
-            On a line piece, the autonomous flow (:mod:`psarc.solvers.lineflow`) where it
-            applies (default); False: DOP853.
+            On a line piece, the flow of :mod:`psarc.solvers.lineflow` where it applies.
 
         Returns
         -------
@@ -360,10 +358,9 @@ class Tracer:
         if ts is not None:    # similar arcs (a line piece): in ln(t - ts)
             return tuple(self._line_batch(j, [self._up_part(ts, t0, t1, eta0, lnG0, J0)], flow))
         if flow and LINE_FLOW and self.table.tables[j][0] == LINE:   # DOP853 in t where it fails
-            y, rest = self._flow(j, None, (t0, t1, eta0, lnG0, J0))
+            y, rest = self._flow(j, None, args := (t0, t1, eta0, lnG0, J0))
             if rest.size:
-                y[:, rest] = self.up_in_t(j, *(a[rest] for a in (t0, t1, eta0, lnG0, J0)),
-                                          flow=False)
+                y[:, rest] = self.up_in_t(j, *(a[rest] for a in args), flow=False)
             return tuple(y)
         span, delta = t1 - t0, None
         if self.table.tables[j][0] != LINE:   # a pencil: each in ln(t - t0 + delta) (GRADING)
@@ -472,23 +469,14 @@ class Tracer:
 
     def _line_batch(self, j, parts, flow: bool = True):
         """Integrate sets of characteristics of line piece ``j`` (:meth:`_inner_part`,
-        :meth:`_up_part`, the same ``ts``) in one batch: by the line flow where it applies
-        (``flow``), the rest by DOP853, one rate evaluation for all: each part gives ``t - ts``
-        and ``eta`` of its characteristics and turns the rates into its derivative. Returns the
-        unknowns at ``tau = 1``, the parts' in turn."""
+        :meth:`_up_part`, the same ``ts``) by the line flow where it applies (``flow``), the rest
+        in one batch, one rate evaluation for all: each part gives ``t - ts`` and ``eta`` of its
+        characteristics and turns the rates into its derivative. Returns the unknowns at
+        ``tau = 1``, the parts' in turn."""
         if flow and LINE_FLOW:
-            got = [self._flow(j, ts, spec) for ts, _, _, spec in parts]
-            rest = [(ts, [a[r] for a in spec]) for (ts, _, _, spec), (_, r) in zip(parts, got, strict=True)]
-            redo = [(self._inner_part if len(a) == 2 else self._up_part)(ts, *a)
-                    for ts, a in rest if a[0].size]
-            if redo:
-                y = self._line_batch(j, redo, flow=False)
-                k = 0
-                for y_part, r in got:
-                    if r.size:
-                        y_part[:, r] = y[:, k:k + r.size]
-                        k += r.size
-            return np.concatenate([y_part for y_part, _ in got], axis=1)
+            return lineflow.merge([self._flow(j, p[0], p[3]) for p in parts], parts, lambda ts, a: (
+                self._inner_part if len(a) == 2 else self._up_part)(ts, *a),
+                lambda redo: self._line_batch(j, redo, flow=False))
         (za, zb), (ra, rb), c = self._line(j, parts[0][0])
         ends = np.cumsum([0] + [y0.shape[1] for _, y0, _, _ in parts])
 
