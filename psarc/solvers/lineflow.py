@@ -96,7 +96,18 @@ class Branch:
         self.cols = [np.ascontiguousarray(c) for c in self.coef.T]
 
     def eta(self, v):
-        """``eta`` at the coordinates ``v`` (Horner's rule on each point's piece). [-]"""
+        """``eta`` at the coordinates ``v`` (Horner's rule on each point's piece).
+
+        Parameters
+        ----------
+        v : numpy.ndarray
+            Coordinates in ``[lo, hi]``. [-]
+
+        Returns
+        -------
+        numpy.ndarray
+            ``eta``. [-]
+        """
         pieces = self.coef.shape[0]
         y = (v - self.lo) * (pieces / (self.hi - self.lo))
         k = np.clip(y.astype(np.intp), 0, pieces - 1)
@@ -162,13 +173,39 @@ class Flow:
     line_rates: object
 
     def coord(self, eta, sgn):
-        """The coordinate ``v`` of :class:`Branch` at ``eta`` (``sgn`` the side). [-]"""
+        """The coordinate ``v`` of :class:`Branch` at ``eta``.
+
+        Parameters
+        ----------
+        eta : numpy.ndarray
+            Positions along the arcs. [-]
+        sgn : float or numpy.ndarray
+            The side of the zero (unused: ``|eta - z|`` carries it). [-]
+
+        Returns
+        -------
+        numpy.ndarray
+            ``T(eta)``, or ``|eta - z| exp(G'(z) H(eta))``. [-]
+        """
         if self.zero is None:
             return self.H(eta)
         return np.abs(eta - self.zero) * np.exp(self.slope * self.H(eta))
 
     def advance(self, v0, s):
-        """The coordinate after the time ``s`` from ``v0``. [-]"""
+        """The coordinate after the time ``s`` from ``v0``.
+
+        Parameters
+        ----------
+        v0 : numpy.ndarray
+            Coordinates at the start. [-]
+        s : numpy.ndarray
+            Time travelled, ``d (u - u0)``. [-]
+
+        Returns
+        -------
+        numpy.ndarray
+            ``v0 + s``, or ``v0 exp(G'(z) s)``. [-]
+        """
         return v0 + s if self.zero is None else v0 * np.exp(self.slope * s)
 
 
