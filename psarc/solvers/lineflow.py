@@ -209,9 +209,10 @@ class Flow:
         return v0 + s if self.zero is None else v0 * np.exp(self.slope * s)
 
 
-def _fit(f, lo, hi, degrees):
+def _fit(f, lo, hi, degrees, scale=0.0):
     """Chebyshev series of ``f`` on ``[lo, hi]`` at first-kind points, the lowest degree of
-    ``degrees`` whose last four coefficients are below 1e-13 of the largest; None if none."""
+    ``degrees`` whose last four coefficients are below 1e-13 of the largest (or of ``scale``,
+    the size of what ``f`` is part of); None if none."""
     for deg in degrees:
         n = deg + 1
         x = 0.5 * (lo + hi) - 0.5 * (hi - lo) * np.cos((2 * np.arange(n) + 1) * np.pi / (2 * n))
@@ -220,7 +221,7 @@ def _fit(f, lo, hi, degrees):
             return None
         fit = Chebyshev.fit(x, vals, deg, domain=[lo, hi])
         coef = np.abs(fit.coef)
-        if np.max(coef[-4:]) <= 1e-13 * np.max(coef):
+        if np.max(coef[-4:]) <= 1e-13 * max(float(np.max(coef)), scale):
             return fit
     return None
 
@@ -298,16 +299,19 @@ def flow(line, line_rates, d, rtol, count):
     g = G(np.maximum(e, 1e-12))
     if not np.all(np.isfinite(g)) or not np.any(g):
         return None
-    sgn = np.sign(g)
-    if np.any(sgn == 0.0) or np.count_nonzero(sgn[1:] != sgn[:-1]) > 1:
-        return None   # a zero on a sample, or more than one zero
+    nz = np.nonzero(g)[0]     # a zero exactly on a sample is bracketed by its neighbours
+    if nz[0] != 0 or nz[-1] != e.size - 1:
+        return None   # a zero at an end of the arcs
+    sgn = np.sign(g[nz])
+    change = np.nonzero(sgn[1:] != sgn[:-1])[0]
+    if change.size > 1:
+        return None   # more than one zero
     zero, slope = None, 0.0
-    if sgn[0] != sgn[-1]:
+    if change.size:
         if sgn[0] < 0:
             return None   # G < 0 left of the zero, > 0 right: repelling
-        k = int(np.nonzero(sgn[1:] != sgn[:-1])[0][0])
-        zero = brentq(lambda x: float(G(np.array([x]))[0]), e[k], e[k + 1], xtol=1e-16,
-                      rtol=1e-15)
+        lo, hi = e[nz[change[0]]], e[nz[change[0] + 1]]
+        zero = brentq(lambda x: float(G(np.array([x]))[0]), lo, hi, xtol=1e-16, rtol=1e-15)
         if not 0.02 < zero < 0.98:
             return None
         count()
@@ -334,7 +338,7 @@ def flow(line, line_rates, d, rtol, count):
                 hi = np.polyval(a[:1:-1], dn)           # sum_k>=2 a_k d^(k-2)
                 v[near] = -hi / (slope * (slope + dn * hi))
             return v
-        fit = _fit(h, 0.0, 1.0, FIT_DEGREES)
+        fit = _fit(h, 0.0, 1.0, FIT_DEGREES, 1.0 / abs(slope))
     else:
         fit = _fit(lambda x: 1.0 / G(x), 0.0, 1.0, FIT_DEGREES)
     if fit is None:
