@@ -70,9 +70,9 @@ def test_an_insert_line_piece_traced_up_agrees_with_tight_dop853(params, monkeyp
     monkeypatch.setattr(tracing, "LINE_FLOW", False)
     fine = ref.up_in_t(j, t, top, eta, zero, zero)
     scale = np.max(np.abs(fine[2]))
-    assert np.max(np.abs(got[0] - fine[0])) < FLOOR
-    assert np.max(np.abs(got[1] - fine[1])) < FLOOR
-    assert np.max(np.abs(got[2] - fine[2])) / scale < FLOOR
+    assert np.max(np.abs(got[0] - fine[0])) < 0.05 * FLOOR
+    assert np.max(np.abs(got[1] - fine[1])) < 0.05 * FLOOR
+    assert np.max(np.abs(got[2] - fine[2])) / scale < 0.05 * FLOOR
 
 
 @pytest.mark.parametrize("params", [RATHOLE, STEEP, HIGH_PHI, WEAK])
