@@ -122,6 +122,15 @@ class Branch:
         return out
 
 
+@functools.lru_cache(maxsize=4)
+def _monomials(n):
+    """Row ``k``: the monomial coefficients of the Chebyshev polynomial ``T_k`` (``n`` rows)."""
+    mono = np.zeros((n, n))
+    for row in range(n):
+        mono[row, :row + 1] = _cheb.cheb2poly(np.eye(n)[row])[:row + 1]
+    return mono
+
+
 def _branch(fl, sgn, lo, hi):
     """The :class:`Branch` of the side ``sgn`` (``eta`` in ``[lo, hi]``): the fewest pieces of
     degree ``BRANCH_DEGREE`` whose last two coefficients are below 1e-14; None if 128 are not
@@ -131,7 +140,7 @@ def _branch(fl, sgn, lo, hi):
     n = BRANCH_DEGREE + 1
     xk = np.cos((2 * np.arange(n) + 1) * np.pi / (2 * n))
     V = np.linalg.inv(_cheb.chebvander(xk, n - 1))
-    for pieces in (8, 16, 32, 64, 128):
+    for pieces in (32, 64, 128):
         edges = np.linspace(v_lo, v_hi, pieces + 1)
         v = 0.5 * (edges[:-1, None] + edges[1:, None]) + 0.5 * np.diff(edges)[:, None] * xk
         e = _invert(fl, v.ravel(), sgn, lo, hi)
@@ -141,10 +150,7 @@ def _branch(fl, sgn, lo, hi):
         if np.all(np.isfinite(coef)) and np.max(np.abs(coef[:, -2:])) <= 1e-14:
             # monomials, highest first, for Horner's rule (degree 8: at most 2^7 times the
             # Chebyshev coefficients)
-            mono = np.zeros((n, n))   # row k: the monomial coefficients of T_k
-            for row in range(n):
-                mono[row, :row + 1] = _cheb.cheb2poly(np.eye(n)[row])[:row + 1]
-            return Branch((coef @ mono)[:, ::-1], v_lo, v_hi)
+            return Branch((coef @ _monomials(n))[:, ::-1], v_lo, v_hi)
     return None
 
 
