@@ -18,8 +18,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..annular_arcs import LINE, solve_arcs, unit_normal
-from . import lineflow
 from .dop853 import DenseOutput, dop853
+from .lineflow import merge, trace_part
 
 RTOL = 1e-9          # DOP853 relative tolerance along the characteristics
 #: Budget of rate evaluations of one solve, each an evaluation on all the characteristics still
@@ -464,7 +464,7 @@ class Tracer:
 
     def _flow(self, j, ts, args):
         """:func:`psarc.solvers.lineflow.trace_part` on line piece ``j`` (flows kept per piece)."""
-        return lineflow.trace_part(self.__dict__.setdefault("_flows", {}), j, self._line(j, 0.0),
+        return trace_part(self.__dict__.setdefault("_flows", {}), j, self._line(j, 0.0),
                                    line_rates, ts, args, self.rtol, self.stress_scale, self._count)
 
     def _line_batch(self, j, parts, flow: bool = True):
@@ -474,7 +474,7 @@ class Tracer:
         characteristics and turns the rates into its derivative. Returns the unknowns at
         ``tau = 1``, the parts' in turn."""
         if flow and LINE_FLOW:
-            return lineflow.merge([self._flow(j, p[0], p[3]) for p in parts], parts, lambda ts, a: (
+            return merge([self._flow(j, p[0], p[3]) for p in parts], parts, lambda ts, a: (
                 self._inner_part if len(a) == 2 else self._up_part)(ts, *a),
                 lambda redo: self._line_batch(j, redo, flow=False))
         (za, zb), (ra, rb), c = self._line(j, parts[0][0])
