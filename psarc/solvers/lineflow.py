@@ -83,17 +83,18 @@ def panel_rule(n: int = PANEL_POINTS):
 
 @dataclass
 class Branch:
-    """``eta`` as piecewise polynomials (``pieces`` equal pieces of ``[lo, hi]``, the monomial
+    """``eta`` as piecewise polynomials (the pieces ``[edges[k], edges[k + 1]]``, the monomial
     coefficients ``coef[k]`` of piece ``k`` in its variable on [-1, 1], highest first) of the
     coordinate ``v`` of a characteristic on one side of the zero: ``v = T(eta)`` (no zero; it
     advances by the time travelled) or ``v = |eta - z| exp(F'(z) H(eta))`` (multiplied by
     ``exp(F'(z) time)``)."""
     coef: np.ndarray
-    lo: float
-    hi: float
+    edges: np.ndarray
 
     def __post_init__(self):
         self.cols = [np.ascontiguousarray(c) for c in self.coef.T]
+        self.lo, self.hi = float(self.edges[0]), float(self.edges[-1])
+        self.scale = 2.0 / np.diff(self.edges)
 
     def eta(self, v):
         """``eta`` at the coordinates ``v`` (Horner's rule on each point's piece).
@@ -108,11 +109,9 @@ class Branch:
         numpy.ndarray
             ``eta``. [-]
         """
-        pieces = self.coef.shape[0]
-        y = (v - self.lo) * (pieces / (self.hi - self.lo))
-        k = np.clip(y.astype(np.intp), 0, pieces - 1)
-        y -= k
-        y *= 2.0
+        k = np.clip(np.searchsorted(self.edges, v, side="right") - 1, 0, self.coef.shape[0] - 1)
+        y = v - self.edges[k]
+        y *= self.scale[k]
         y -= 1.0    # the local variable in [-1, 1]
         cols = self.cols
         out = cols[0][k]
@@ -132,25 +131,34 @@ def _monomials(n):
 
 
 def _branch(fl, sgn, lo, hi):
-    """The :class:`Branch` of the side ``sgn`` (``eta`` in ``[lo, hi]``): the fewest pieces of
-    degree ``BRANCH_DEGREE`` whose last two coefficients are below 1e-14; None if 128 are not
-    enough."""
+    """The :class:`Branch` of the side ``sgn`` (``eta`` in ``[lo, hi]``): pieces of degree
+    ``BRANCH_DEGREE``, halved until their last two Chebyshev coefficients are below 1e-14;
+    None if that needs pieces narrower than 2^-24 of the range."""
     v_ends = fl.coord(np.array([lo, hi]), sgn)
     v_lo, v_hi = float(np.min(v_ends)), float(np.max(v_ends))
     n = BRANCH_DEGREE + 1
     xk = np.cos((2 * np.arange(n) + 1) * np.pi / (2 * n))
     V = np.linalg.inv(_cheb.chebvander(xk, n - 1))
-    for pieces in (32, 64, 128):
-        edges = np.linspace(v_lo, v_hi, pieces + 1)
-        v = 0.5 * (edges[:-1, None] + edges[1:, None]) + 0.5 * np.diff(edges)[:, None] * xk
+    a = np.linspace(v_lo, v_hi, 33)
+    a, b = a[:-1], a[1:]
+    done = []   # (start, end, Chebyshev coefficients)
+    for _ in range(20):
+        v = 0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * xk
         e = _invert(fl, v.ravel(), sgn, lo, hi)
         if e is None:
             return None
-        coef = e.reshape(pieces, n) @ V.T
-        if np.all(np.isfinite(coef)) and np.max(np.abs(coef[:, -2:])) <= 1e-14:
+        coef = e.reshape(a.size, n) @ V.T
+        good = np.all(np.isfinite(coef), axis=1) & (np.max(np.abs(coef[:, -2:]), axis=1) <= 1e-14)
+        done += list(zip(a[good], b[good], coef[good], strict=True))
+        if good.all():
+            done.sort(key=lambda piece: piece[0])
+            edges = np.array([piece[0] for piece in done] + [done[-1][1]])
             # monomials, highest first, for Horner's rule (degree 8: at most 2^7 times the
             # Chebyshev coefficients)
-            return Branch((coef @ _monomials(n))[:, ::-1], v_lo, v_hi)
+            mono = np.stack([piece[2] for piece in done]) @ _monomials(n)
+            return Branch(mono[:, ::-1], edges)
+        m = 0.5 * (a + b)
+        a, b = np.concatenate([a[~good], m[~good]]), np.concatenate([m[~good], b[~good]])
     return None
 
 
