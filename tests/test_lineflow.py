@@ -16,6 +16,7 @@ STEEP = dict(phi_deg=40.0, phi_w_deg=20.0, alpha_deg=20.0, height_m=3.0, cohesio
 HIGH_PHI = dict(phi_deg=60.0, cohesion_Pa=5000.0, rathole_half_angle_deg=10.0)
 WEAK = dict(phi_deg=30.0, cohesion_Pa=500.0, rathole_half_angle_deg=2.0)
 INSERT = dict(phi_deg=40.0, phi_w_deg=20.0, phi_wi_deg=15.0, alpha_deg=20.0, height_m=3.0)
+WALL_FRICTION = dict(phi_deg=34.8, phi_w_deg=33.3, alpha_deg=22.1)   # F steepest at the wall
 FLOOR = C.ODE_ERROR_FACTOR * tracing.RTOL    # the solver's integration error floor
 
 
@@ -55,7 +56,7 @@ def _nodes(piece, n=24, m=17):
     return T.ravel(), E.ravel()
 
 
-@pytest.mark.parametrize("params", [{}, INSERT])
+@pytest.mark.parametrize("params", [{}, INSERT, WALL_FRICTION])
 def test_an_insert_line_piece_traced_up_agrees_with_tight_dop853(params, monkeypatch):
     # the lowest piece: an attracting zero of F inside the arcs (the characteristics swept
     # across and into it exponentially); every node of a 24 x 17 grid to the piece's top arc
