@@ -145,16 +145,16 @@ def _fake(vel):
 ])
 def test_the_flow_applies_to_one_attracting_zero_at_most(vel, applies):
     line = ((0.1, 0.5), (-0.5, 1.0), (0.0, 0.5, 0.0, 0.0, 1.0, 1.0, 1.0))
-    fl = lineflow.flow(line, _fake(vel), 1.0, 1e-9, lambda: None)
+    fl = lineflow.flow(line, _fake(vel), 1.0, lambda: None)
     assert (fl is not None) == applies
-    assert lineflow.flow(((0.1, 0.5), (0.5, 0.0), line[2]), _fake(vel), 1.0, 1e-9,
+    assert lineflow.flow(((0.1, 0.5), (0.5, 0.0), line[2]), _fake(vel), 1.0,
                          lambda: None) is None      # r_b = 0: no similarity label
 
 
 def test_the_time_function_inverts_to_the_exact_trajectory():
     # d eta / du = 0.5 - eta: eta = 0.5 + (eta0 - 0.5) exp(-(u - u0)), ln G = J = 0 (P = Q = 0)
     line = ((0.1, 0.5), (-0.5, 1.0), (0.0, 0.5, 0.0, 0.0, 1.0, 1.0, 1.0))
-    fl = lineflow.flow(line, _fake(lambda e: 0.5 - e), 1.0, 1e-9, lambda: None)
+    fl = lineflow.flow(line, _fake(lambda e: 0.5 - e), 1.0, lambda: None)
     eta0 = np.array([0.0, 0.2, 0.5, 0.7, 1.0])
     x0 = np.full(5, 0.3)
     x1 = x0 * np.exp(np.array([0.0, 1.0, 2.0, 5.0, 30.0]))
@@ -163,3 +163,27 @@ def test_the_time_function_inverts_to_the_exact_trajectory():
     assert ok.all()
     np.testing.assert_allclose(end, 0.5 + (eta0 - 0.5) * x0 / x1, rtol=0, atol=1e-14)
     np.testing.assert_array_equal(lnG, 0.0)
+
+
+def test_the_quadratures_of_ln_g_and_j_are_exact_on_closed_forms():
+    # d eta/du = 0.5 - eta, p = (t - t_R) P = 1 + eta: ln G = du + 0.5 du + (eta0 - 0.5)(1 - e^-du);
+    # p = 2, q = 3: J = J0 e^(-2 du) + 1.5 (1 - e^(-2 du))
+    line = ((0.1, 0.5), (-0.5, 1.0), (0.0, 0.5, 0.0, 0.0, 1.0, 1.0, 1.0))
+    eta0 = np.array([0.0, 0.2, 0.7, 1.0])
+    x0 = np.full(4, 0.3)
+    du = np.array([0.5, 1.0, 3.0, 8.0])
+    for P, Q, lnG, J in (
+            (lambda e: 1.0 + e, lambda e: 0.0 * e,
+             1.5 * du + (eta0 - 0.5) * (1.0 - np.exp(-du)), np.exp(-(1.5 * du + (eta0 - 0.5)
+                                                                     * (1.0 - np.exp(-du))))),
+            (lambda e: 2.0 + 0.0 * e, lambda e: 3.0 + 0.0 * e,
+             2.0 * du, np.exp(-2.0 * du) + 1.5 * (1.0 - np.exp(-2.0 * du)))):
+        def rates(zc, R, eta, c, sin=np.sin, cos=np.cos, P=P, Q=Q):
+            eta = np.asarray(eta)
+            return (0.5 - eta) / R, P(eta) / R, Q(eta) / R
+        fl = lineflow.flow(line, rates, 1.0, lambda: None)
+        got = lineflow.trace(fl, x0, eta0, np.zeros(4), np.ones(4), 1e-9, 1.0, lambda: None,
+                             x0 * np.exp(du))
+        assert got[3].all()
+        np.testing.assert_allclose(got[1], lnG, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(got[2], J, rtol=0, atol=1e-12)

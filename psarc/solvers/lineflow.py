@@ -11,23 +11,26 @@ speed of the characteristics is a function of ``eta`` alone,
 
 so the time a characteristic takes from ``eta_0`` to ``eta`` is ``T(eta) - T(eta_0)``,
 ``T = int d eta / F`` (a Chebyshev series; with an attracting zero ``z`` of ``F``,
-``T = ln|eta - z| / F'(z) + int h``, ``h = 1/F - 1/(F'(z)(eta - z))`` analytic), and ``ln G``
-and ``J`` along it are quadratures of known functions,
+``T = ln|eta - z| / F'(z) + H``, ``H = int h``, ``h = 1/F - 1/(F'(z)(eta - z))`` analytic, from
+``F``'s Taylor series at ``z`` where the difference cancels), and ``ln G`` and ``J`` along it
+are quadratures of known functions,
 
 .. math:: \ln G_1 = \ln G_0 + \int p\,du,\qquad
     J_1 = e^{-L_1} J_0 + \int q\, e^{L(u) - L_1}\,du,
 
 ``p = (t - t_R) P``, ``q = (t - t_R) Q``, ``L`` the running integral of ``p``
-(:func:`psarc.solvers.tracing.rates`), taken in ``zeta = eta`` (or ``ln|eta - z|`` towards a
-zero, where ``eta`` tends to ``z`` exponentially in ``u``) with ``du = d zeta / F`` times
-``d zeta / d eta``. :func:`flow` fits ``T``; :func:`trace` finds each characteristic's end
-(``T(eta_1) = T(eta_0) + u_1 - u_0`` by safeguarded Newton-Raphson, or ``eta_1 = 0`` at the
-inner end) and integrates on adaptive Chebyshev-Lobatto panels in ``zeta`` (17 points, halved
-where the last two Chebyshev coefficients of an integrand exceed the tolerance), all panels of
-all characteristics in one rate evaluation a round. Where the flow's assumptions fail
-(``r_b = 0``, more than one zero, a repelling zero or one near an end of the arcs, a
-characteristic leaving the arcs or on the zero itself, non-finite values) the characteristics
-are flagged, and the tracer integrates them with DOP853 instead.
+(:func:`psarc.solvers.tracing.rates`). Along a characteristic ``eta`` is a function of the
+coordinate ``v = T(eta)``, which advances by the time travelled, or, towards a zero,
+``v = |eta - z| exp(F'(z) H(eta))``, which the time multiplies by ``exp(F'(z) du)`` and which
+reaches the zero analytically: :func:`flow` fits ``T`` and the inverse (:class:`Branch`,
+piecewise polynomials), :func:`trace` takes each characteristic's end from them (or
+``eta = 0`` at the inner end) and integrates in ``u`` on adaptive Chebyshev-Lobatto panels
+(17 points, halved where the last two Chebyshev coefficients of an integrand exceed a tenth
+of the tolerance), all panels of all characteristics in one rate evaluation a round. Where the
+flow's assumptions fail (``r_b = 0``, more than one zero, a repelling zero or one within 0.02
+of an end of the arcs, a characteristic leaving the arcs or not converged, non-finite values)
+the characteristics are flagged, and the tracer integrates them with DOP853 instead
+(:func:`merge`).
 """
 from __future__ import annotations
 
@@ -171,8 +174,9 @@ class Flow:
     attracting zero of ``G`` (None: ``G`` of one sign, the characteristics reach the end
     ``sink`` of the arcs), ``slope = G'(zero)``; ``fit`` the Chebyshev series of ``1/G`` (or
     of ``h``) in ``eta``, ``H`` its integral from 0; ``branches`` the :class:`Branch` of each
-    side (``-1``, ``1``; one, ``1``, without a zero); ``line``, ``line_rates`` as given to
-    :func:`flow`.
+    side (``-1``, ``1``; one, ``1``, without a zero); ``line`` the piece's
+    ``((z_a + z_b t_R, z_b), (r_a, r_b), c)`` (``z_c`` in ``t - t_R``), ``line_rates`` as given
+    to :func:`flow`.
     """
     t_R: float
     side: float
@@ -274,7 +278,7 @@ def _invert(fl, v, sgn, lo, hi):
     return None
 
 
-def flow(line, line_rates, d, rtol, count):
+def flow(line, line_rates, d, count):
     """The time function of the characteristics of a line piece, or None where the flow does not
     apply (``r_b = 0``, ``F`` not finite, more than one zero of ``F``, a repelling one, one within
     0.02 of an end of the arcs, a fit that does not converge).
@@ -289,14 +293,13 @@ def flow(line, line_rates, d, rtol, count):
         :func:`psarc.solvers.tracing.line_rates`.
     d : {1.0, -1.0}
         Direction of travel in ``u = ln|t - t_R|``. [-]
-    rtol : float
-        The tracer's relative tolerance (the fits are converged to round-off instead). [-]
     count : callable
         Called once per rate evaluation (the tracer's budget).
 
     Returns
     -------
     Flow or None
+        (its fits converged to round-off, whatever the tracer's tolerance)
     """
     (za, zb), (ra, rb), c = line
     za, zb, ra, rb = float(za), float(zb), float(ra), float(rb)
@@ -550,7 +553,7 @@ def trace_part(flows, j, line, line_rates, ts, args, rtol, j_scale, count):
         d = 1.0 if rb > 0.0 else -1.0
     key = (j, d)
     if key not in flows:
-        flows[key] = flow(line, line_rates, d, rtol, count) if d else None
+        flows[key] = flow(line, line_rates, d, count) if d else None
     fl = flows[key]
     if fl is None:
         return y, np.arange(n)
