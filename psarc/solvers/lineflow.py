@@ -48,6 +48,8 @@ PANEL_POINTS = 17
 #: Tolerance of a panel's error estimate (its last two Chebyshev coefficients), relative to the
 #: tracer's. [-]
 SAFETY = 0.1
+#: Where a characteristic's first panel is split (the rest are halved), a fraction of it. [-]
+FIRST_SPLIT = 0.25
 #: Rounds of panel halving before a characteristic is handed to DOP853. [-]
 MAX_ROUNDS = 30
 #: Samples of ``F`` on [0, 1] for its zeros. [-]
@@ -482,7 +484,9 @@ def _quadrature(fl, idx, u0, v0, span, sgn, rtol, j_scale, count, ok):
             good &= ~bad
         rows.append((ch[good], a[good], dL[good], bJ[good]))
         split = ~good & ~bad
-        mid = a + hw
+        # halved; a characteristic's first panel at a quarter (its sweep across the arcs, where
+        # the integrands vary fastest, is at its start)
+        mid = a + np.where(a == 0.0, FIRST_SPLIT, 0.5) * (b - a)
         cs = ch[split]
         ch = np.concatenate([cs, cs])
         a, b = np.concatenate([a[split], mid[split]]), np.concatenate([mid[split], b[split]])
