@@ -23,6 +23,11 @@ META_KEYS = ("mc_utilisation_warning", "mc_utilisation_max", "mc_utilisation_max
              "mc_utilisation_above_1_min_x_m")
 
 
+def _check_ratio(J: float) -> None:
+    if not (J >= 1.0 and math.isfinite(J)):
+        raise ValueError(f"J must be finite and at least 1 (sigma_1'/sigma_3' at yield), got {J!r}")
+
+
 def mc_utilisation(sigma_R_eff, sigma_theta_eff, sigma_phi_eff, J: float):
     r"""Mohr-Coulomb utilisation of the full axisymmetric stress state. [-]
 
@@ -75,8 +80,7 @@ def mc_utilisation(sigma_R_eff, sigma_theta_eff, sigma_phi_eff, J: float):
     >>> float(mc_utilisation(3.0, 1.0, -0.5, 3.0))  # hoop tension: at the apex
     2.0
     """
-    if not (J >= 1.0 and math.isfinite(J)):
-        raise ValueError(f"J must be finite and at least 1 (sigma_1'/sigma_3' at yield), got {J!r}")
+    _check_ratio(J)
     a, b, c = np.broadcast_arrays(*(np.asarray(v, dtype=float)
                                     for v in (sigma_R_eff, sigma_theta_eff, sigma_phi_eff)))
     shape = a.shape
@@ -93,21 +97,90 @@ def _utilisation(a, b, c, J: float):
     np.maximum(s1, c, out=s1)
     np.minimum(a, b, out=a)
     s3 = np.minimum(a, c, out=a)
-    apex = ~(s1 > 0.0) & ~np.isnan(s1)         # no compression: tension (apex) or stress-free
-    at_apex = np.where(s3[apex] < 0.0, 1.0, 0.0)
+    apex = s1 <= 0.0             # no compression: tension (apex) or stress-free; never NaN
+    at_apex = np.where(s3[apex] < 0.0, 1.0, 0.0) if apex.any() else None
     s3c = np.maximum(s3, 0.0, out=b)
     s1c = np.maximum(s1, 0.0, out=s1)
     # sin of the mobilised friction angle, 1 at the apex (all effective tension)
     mobilised = np.subtract(s1c, s3c, out=c)
     with np.errstate(invalid="ignore", divide="ignore"):
         np.divide(mobilised, np.add(s1c, s3c, out=s1c), out=mobilised)
-    mobilised[apex] = at_apex
+    if at_apex is not None:
+        mobilised[apex] = at_apex
     if J == 1.0:   # no strength: isotropic (to rounding) is at yield, any deviator beyond
         mobilised[mobilised <= 1e-9] = 0.0
         mobilised += 1.0
         return mobilised
     np.multiply(mobilised, J + 1.0, out=mobilised)
     return np.divide(mobilised, J - 1.0, out=mobilised)
+
+
+def utilisation(sigma_R, sigma_theta, sigma_phi, T: float, J: float, out=None):
+    """:func:`mc_utilisation` of real stresses (each shifted by ``T``), by blocks of
+    :data:`POINTS_PER_BLOCK` points whose temporaries stay in the cache (the same values as in
+    one pass). [-]
+
+    Parameters
+    ----------
+    sigma_R, sigma_theta, sigma_phi : ndarray
+        Real radial, arc and hoop stresses, flat arrays of one size (a field table's
+        columns). [Pa]
+    T : float
+        Tensile parameter, the shift to effective stresses. [Pa]
+    J : float
+        The model's material ratio. [-]
+    out : ndarray, optional
+        Flat array of that size to write the utilisation into. [-]
+
+    Returns
+    -------
+    ndarray
+        The utilisation (``out`` if given). [-]
+    """
+    _check_ratio(J)
+    u = np.empty(sigma_R.size) if out is None else out
+    for i in range(0, u.size, POINTS_PER_BLOCK):
+        block = slice(i, i + POINTS_PER_BLOCK)
+        _utilisation(sigma_R[block] + T, sigma_theta[block] + T,
+                     np.add(sigma_phi[block], T, out=u[block]), J)   # the result is u[block]
+    return u
+
+
+def utilisation_summary(u, z, x) -> dict:
+    """The summary of a utilisation column that ``meta`` reports (:func:`admissibility`).
+
+    Parameters
+    ----------
+    u : ndarray
+        :func:`mc_utilisation` per field point. [-]
+    z, x : ndarray
+        The points' distance from the axis and height. [m]
+
+    Returns
+    -------
+    dict
+        The entries :data:`META_KEYS` (:func:`admissibility`).
+    """
+    meta: dict = {"mc_utilisation_warning": ""}
+    nan = np.isnan(u)
+    n_nan = int(np.count_nonzero(nan))
+    if n_nan == u.size:
+        return meta
+    i = int(np.nanargmax(u) if n_nan else np.argmax(u))   # the first largest either way
+    above = u > 1.0 + MC_TOLERANCE                         # never where u is NaN
+    n_above = int(np.count_nonzero(above))
+    share = float(n_above / (u.size - n_nan))
+    meta.update({"mc_utilisation_max": float(u[i]), "mc_utilisation_max_z_m": float(z[i]),
+                 "mc_utilisation_max_x_m": float(x[i]),
+                 "mc_utilisation_share_above_1": share})
+    if n_above:
+        low = float(x[above].min())
+        meta["mc_utilisation_above_1_min_x_m"] = low
+        meta["mc_utilisation_warning"] = (
+            f"the hoop stress exceeds the Mohr-Coulomb strength (utilisation > 1) on "
+            f"{100.0 * share:.3g}% of the field, down to x = {low:.4g} m; largest "
+            f"{u[i]:.4g} at z = {z[i]:.4g} m, x = {x[i]:.4g} m (docs/hoop-admissibility.md)")
+    return meta
 
 
 def admissibility(field: pd.DataFrame, T: float, J: float) -> tuple[np.ndarray, dict]:
@@ -134,29 +207,6 @@ def admissibility(field: pd.DataFrame, T: float, J: float) -> tuple[np.ndarray, 
         and ``mc_utilisation_warning``: a one-line sentence, or an empty string where the
         whole field is within the strength.
     """
-    if not (J >= 1.0 and math.isfinite(J)):
-        mc_utilisation(1.0, 1.0, 1.0, J)   # raises the ValueError naming J
-    stresses = [field[c].to_numpy() for c in ("sigma_R_Pa", "sigma_theta_Pa", "sigma_phi_Pa")]
-    u = np.empty(len(field))
-    for i in range(0, u.size, POINTS_PER_BLOCK):   # element-wise: by blocks, in the cache
-        block = slice(i, i + POINTS_PER_BLOCK)
-        u[block] = _utilisation(*(s[block] + T for s in stresses), J)
-    known = ~np.isnan(u)
-    meta: dict = {"mc_utilisation_warning": ""}
-    if not known.any():
-        return u, meta
-    i = int(np.nanargmax(u))
-    above = known & (u > 1.0 + MC_TOLERANCE)
-    z, x = field["z_m"].to_numpy(), field["x_m"].to_numpy()
-    share = float(above.sum() / known.sum())
-    meta.update({"mc_utilisation_max": float(u[i]), "mc_utilisation_max_z_m": float(z[i]),
-                 "mc_utilisation_max_x_m": float(x[i]),
-                 "mc_utilisation_share_above_1": share})
-    if above.any():
-        low = float(x[above].min())
-        meta["mc_utilisation_above_1_min_x_m"] = low
-        meta["mc_utilisation_warning"] = (
-            f"the hoop stress exceeds the Mohr-Coulomb strength (utilisation > 1) on "
-            f"{100.0 * share:.3g}% of the field, down to x = {low:.4g} m; largest "
-            f"{u[i]:.4g} at z = {z[i]:.4g} m, x = {x[i]:.4g} m (docs/hoop-admissibility.md)")
-    return u, meta
+    u = utilisation(*(field[c].to_numpy() for c in ("sigma_R_Pa", "sigma_theta_Pa",
+                                                     "sigma_phi_Pa")), T, J)
+    return u, utilisation_summary(u, field["z_m"].to_numpy(), field["x_m"].to_numpy())

@@ -6,10 +6,15 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from .admissibility import META_KEYS, admissibility
+from .admissibility import META_KEYS, admissibility, utilisation, utilisation_summary
 from .azimuthal import hoop_stress_equilibrium
 from .material import wall_stresses
 from .scene import Scene
+
+try:  # pandas >= 3: a table made of given blocks, as they are (no copy, no consolidation)
+    from pandas.api.internals import create_dataframe_from_blocks
+except ImportError:  # older pandas: the table is made of the blocks' rows
+    create_dataframe_from_blocks = None
 
 
 class Lazy:
@@ -193,20 +198,53 @@ def wall_table(scene: Scene, sigma_wall_eff, sigma_axis_eff, force_half) -> pd.D
     """
     fam = scene.family
     r = scene.r
-    sig_w, tau_w = wall_stresses(sigma_wall_eff, scene.k_ratio * np.asarray(sigma_wall_eff),
-                                 scene.beta, scene.T)
-    return pd.DataFrame({
-        "arc": np.arange(r.size),
+    sw = np.asarray(sigma_wall_eff)
+    sig_w, tau_w = wall_stresses(sw, scene.k_ratio * sw, scene.beta, scene.T)
+    return table({"arc": np.arange(r.size)}, {
         "r_m": r,
         "x_m": fam.wall_height(r),
         "z_m": fam.scale(r),
-        "sigma_R_Pa": np.asarray(sigma_wall_eff) - scene.T,
-        "sigma_theta_Pa": scene.k_ratio * np.asarray(sigma_wall_eff) - scene.T,
+        "sigma_R_Pa": sw - scene.T,
+        "sigma_theta_Pa": scene.k_ratio * sw - scene.T,
         "sigma_w_Pa": sig_w,
         "tau_w_Pa": tau_w,
         "sigma_R_axis_Pa": np.asarray(sigma_axis_eff) - scene.T,
         "vertical_force_N": scene.vessel_factor * np.asarray(force_half),
     })
+
+
+def _frame(blocks, n_rows: int) -> pd.DataFrame:
+    """The table of ``blocks``, pairs ``(names, values)`` of column names and a C-contiguous
+    array of shape ``(len(names), n_rows)`` whose rows are the columns: the arrays themselves
+    (the table owns them; no copy)."""
+    names = [name for names, _ in blocks for name in names]
+    if create_dataframe_from_blocks is None:
+        return pd.DataFrame({name: row for names, values in blocks
+                             for name, row in zip(names, values, strict=True)}, copy=False)
+    placed, start = [], 0
+    for names_, values in blocks:
+        placed.append((values, np.arange(start, start + len(names_))))
+        start += len(names_)
+    return create_dataframe_from_blocks(placed, index=pd.RangeIndex(n_rows),
+                                        columns=pd.Index(names))
+
+
+def table(ints: dict, floats: dict) -> pd.DataFrame:
+    """A table of the integer columns ``ints`` then the float columns ``floats`` (1-D arrays of
+    one length, copied into one block of each kind).
+
+    Parameters
+    ----------
+    ints, floats : dict of str -> array_like
+        The columns, in order.
+
+    Returns
+    -------
+    pandas.DataFrame
+    """
+    blocks = [(list(ints), np.array(list(ints.values()), dtype=np.int64)),
+              (list(floats), np.array(list(floats.values()), dtype=float))]
+    return _frame([b for b in blocks if b[0]], blocks[1][1].shape[-1])
 
 
 class _Block:
@@ -227,13 +265,39 @@ class _Block:
     def frame(self, ints: dict) -> pd.DataFrame:
         """The table: the integer columns ``ints`` (each broadcast to ``(n_rows, n)``) first,
         then the float columns in the order of ``names``."""
-        columns = {}
-        for name, value in ints.items():
-            value = np.asarray(value)
-            col = columns[name] = np.empty(self.shape[0] * self.shape[1], dtype=value.dtype)
-            col.reshape(self.shape)[...] = value
-        columns.update(zip(self.names, self.block, strict=True))
-        return pd.DataFrame(columns, copy=False)   # the arrays themselves, not a copy
+        values = [np.asarray(v) for v in ints.values()]
+        block = np.empty((len(values), self.shape[0] * self.shape[1]),
+                         dtype=np.result_type(*values))
+        for row, value in zip(block, values, strict=True):
+            row.reshape(self.shape)[...] = value
+        return _frame([(list(ints), block), (self.names, self.block)], block.shape[1])
+
+    def fill_utilisation(self, scene) -> None:
+        """Write the ``mc_utilisation`` column from the stress columns
+        (:func:`psarc.admissibility.utilisation`, the ratio and shift of
+        :func:`utilisation_constants`)."""
+        stresses = (self.block[self.names.index(c)]
+                    for c in ("sigma_R_Pa", "sigma_theta_Pa", "sigma_phi_Pa"))
+        utilisation(*stresses, *utilisation_constants(scene),
+                    out=self.block[self.names.index("mc_utilisation")])
+
+
+def utilisation_constants(scene) -> tuple[float, float]:
+    """``(T, J)`` of the utilisation of a scene's field: its shift ``T`` and the ratio
+    ``J = max(k, 1/k)`` of its ``k`` (:func:`with_admissibility`).
+
+    Parameters
+    ----------
+    scene : Scene or VesselScene
+        A solved scene.
+
+    Returns
+    -------
+    tuple of float
+        ``T`` [Pa] and ``J`` [-].
+    """
+    k = float(scene.k_ratio)
+    return float(scene.T), max(k, 1.0 / k)
 
 
 def field_table(scene: Scene, eta, sigma_eff, extra=None) -> pd.DataFrame:
@@ -251,6 +315,8 @@ def field_table(scene: Scene, eta, sigma_eff, extra=None) -> pd.DataFrame:
         Further columns (e.g. ``sigma_phi_Pa``) added after the others: each an array of the
         shape of ``sigma_eff``, or a function ``fill(out)`` that writes the column into
         ``out`` (an array of that shape), so that it is computed in the table's memory.
+        With a hoop stress ``sigma_phi_Pa`` the Mohr-Coulomb utilisation ``mc_utilisation``
+        follows (:meth:`_Block.fill_utilisation`, :func:`with_admissibility`).
 
     Returns
     -------
@@ -262,8 +328,9 @@ def field_table(scene: Scene, eta, sigma_eff, extra=None) -> pd.DataFrame:
     n_rows, n = sigma_eff.shape
     eta = np.asarray(eta, dtype=float)
     extra = extra or {}
+    hoop = "sigma_phi_Pa" in extra and fam.axisymmetric
     cols = _Block(["r_m", "eta", "theta_rad", "z_m", "x_m", "sigma_R_Pa", "sigma_theta_Pa",
-                   *extra], n_rows, n)
+                   *extra, *(["mc_utilisation"] if hoop else [])], n_rows, n)
     cols["r_m"][...] = r[:, None]
     cols["eta"][...] = eta
     cols["theta_rad"][...] = fam.theta(eta)
@@ -276,6 +343,8 @@ def field_table(scene: Scene, eta, sigma_eff, extra=None) -> pd.DataFrame:
             value(cols[name])
         else:
             cols[name][...] = value
+    if hoop:
+        cols.fill_utilisation(scene)
     return cols.frame({"arc": np.arange(n_rows)[:, None], "cell": np.arange(n)})
 
 
@@ -309,8 +378,7 @@ def slices_table(scene: Scene, force_half, W, dr, wall_flux, arc0: int = 0) -> p
     """
     k = scene.vessel_factor
     force_half = np.asarray(force_half)
-    return pd.DataFrame({
-        "arc_top": arc0 + np.arange(dr.size),
+    return table({"arc_top": arc0 + np.arange(dr.size)}, {
         "dr_m": dr,
         "force_top_N": k * force_half[:-1],
         "force_bottom_N": k * force_half[1:],
@@ -341,8 +409,7 @@ def annular_wall_table(scene: Scene, sigma_wall_eff, sigma_inner_eff, force_half
     fam = scene.family
     sw = np.asarray(sigma_wall_eff)
     sig_w, tau_w = wall_stresses(sw, scene.k_ratio * sw, scene.beta, scene.T)
-    return pd.DataFrame({
-        "arc": np.arange(scene.r.size),
+    return table({"arc": np.arange(scene.r.size)}, {
         "r_m": fam.wall_label(scene.r),
         "t_m": scene.r,
         "x_m": fam.wall_height(scene.r),
@@ -359,7 +426,7 @@ def annular_wall_table(scene: Scene, sigma_wall_eff, sigma_inner_eff, force_half
 def annular_field_table(scene: Scene, sigma_eff) -> pd.DataFrame:
     """Field table (columns of :func:`psarc.result.field_table`) at the cell centres;
     ``sigma_phi_Pa`` from the horizontal balance
-    (:func:`psarc.azimuthal.hoop_stress_equilibrium`).
+    (:func:`psarc.azimuthal.hoop_stress_equilibrium`) and its ``mc_utilisation``.
 
     Parameters
     ----------
@@ -376,7 +443,8 @@ def annular_field_table(scene: Scene, sigma_eff) -> pd.DataFrame:
     fam, t, eta = scene.family, scene.r, scene.eta_centres
     n_rows, n = sigma_eff.shape
     cols = _Block(["r_m", "t_m", "eta", "theta_rad", "z_m", "x_m", "sigma_R_Pa",
-                   "sigma_theta_Pa", "sigma_phi_Pa"], n_rows, n)
+                   "sigma_theta_Pa", "sigma_phi_Pa",
+                   *(["mc_utilisation"] if fam.axisymmetric else [])], n_rows, n)
     cols["r_m"][...] = fam.wall_label(t)[:, None]
     cols["t_m"][...] = t[:, None]
     cols["eta"][...] = eta
@@ -390,6 +458,8 @@ def annular_field_table(scene: Scene, sigma_eff) -> pd.DataFrame:
         hoop_stress_equilibrium(scene, sigma_eff, geometry, out=cols["sigma_phi_Pa"])
     else:
         cols["sigma_phi_Pa"][...] = np.nan
+    if fam.axisymmetric:
+        cols.fill_utilisation(scene)
     return cols.frame({"arc": np.arange(n_rows)[:, None], "cell": np.arange(n)})
 
 
@@ -397,10 +467,12 @@ def with_admissibility(result):
     """``result`` with the ``mc_utilisation`` field column and its ``meta`` summary.
 
     Results without a hoop stress (2D) are returned unchanged. The ratio is the scene's
-    ``J = max(k, 1/k)``; the shift its ``T`` (:func:`admissibility`). Both are computed on
-    first use: the column when the field is first read, the ``meta`` entries when one of
-    them (or the whole ``meta``) is first read (:class:`psarc.result.LazyMeta`), so a caller
-    that reads only the wall table and the error estimate does not pay for the field.
+    ``J = max(k, 1/k)``; the shift its ``T`` (:func:`utilisation_constants`). Both are
+    computed on first use: the column when the field is first read (a table of
+    :func:`field_table` or :func:`annular_field_table` with a hoop stress has it already),
+    the ``meta`` entries when one of them (or the whole ``meta``) is first read
+    (:class:`psarc.result.LazyMeta`), so a caller that reads only the wall table and the
+    error estimate does not pay for the field.
 
     Parameters
     ----------
@@ -416,8 +488,7 @@ def with_admissibility(result):
     family = scene.family if hasattr(scene, "family") else scene.silo.family
     if not family.axisymmetric:
         return result
-    k = float(scene.k_ratio)
-    J, T = max(k, 1.0 / k), float(scene.T)
+    T, J = utilisation_constants(scene)
     pending = result.__dict__.get("_pending", {})
     base = pending.get("field")
     once = {}
@@ -425,8 +496,13 @@ def with_admissibility(result):
     def made():  # the base field and its utilisation, computed once
         if not once:
             fld = base.make() if base is not None else result.field
-            once["u"], once["meta"] = admissibility(fld, T, J)
-            once["field"] = fld.assign(mc_utilisation=once["u"])
+            if "mc_utilisation" in fld:   # filled with the table (field_table)
+                once["meta"] = utilisation_summary(
+                    *(fld[c].to_numpy() for c in ("mc_utilisation", "z_m", "x_m")))
+                once["field"] = fld
+            else:
+                u, once["meta"] = admissibility(fld, T, J)
+                once["field"] = fld.assign(mc_utilisation=u)
         return once
 
     slices = pending.get("slices") or result.__dict__.get("slices")
