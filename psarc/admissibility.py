@@ -14,8 +14,9 @@ import pandas as pd
 MC_TOLERANCE = 1e-9
 
 #: Field points per block of the utilisation: it is element-wise, so it is computed by blocks
-#: whose temporaries stay in the cache (the same values as in one pass).
-POINTS_PER_BLOCK = 16384
+#: whose temporaries are a few hundred kB, not field-sized (the same values as in one pass;
+#: larger blocks cost fewer calls, smaller ones stay in the cache: this size is the faster).
+POINTS_PER_BLOCK = 32768
 
 #: The ``meta`` entries :func:`admissibility` may report.
 META_KEYS = ("mc_utilisation_warning", "mc_utilisation_max", "mc_utilisation_max_z_m",
@@ -117,8 +118,8 @@ def _utilisation(a, b, c, J: float):
 
 def utilisation(sigma_R, sigma_theta, sigma_phi, T: float, J: float, out=None):
     """:func:`mc_utilisation` of real stresses (each shifted by ``T``), by blocks of
-    :data:`POINTS_PER_BLOCK` points whose temporaries stay in the cache (the same values as in
-    one pass). [-]
+    :data:`POINTS_PER_BLOCK` points (no field-sized temporary; the same values as in one
+    pass). [-]
 
     Parameters
     ----------
@@ -162,19 +163,22 @@ def utilisation_summary(u, z, x) -> dict:
         The entries :data:`META_KEYS` (:func:`admissibility`).
     """
     meta: dict = {"mc_utilisation_warning": ""}
-    nan = np.isnan(u)
-    n_nan = int(np.count_nonzero(nan))
+    if u.size == 0:
+        return meta
+    i = int(np.argmax(u))             # the first NaN, if there is one; else the first largest
+    n_nan = int(np.count_nonzero(np.isnan(u))) if np.isnan(u[i]) else 0
     if n_nan == u.size:
         return meta
-    i = int(np.nanargmax(u) if n_nan else np.argmax(u))   # the first largest either way
-    above = u > 1.0 + MC_TOLERANCE                         # never where u is NaN
+    if n_nan:
+        i = int(np.nanargmax(u))
+    above = u > 1.0 + MC_TOLERANCE    # never where u is NaN
     n_above = int(np.count_nonzero(above))
     share = float(n_above / (u.size - n_nan))
     meta.update({"mc_utilisation_max": float(u[i]), "mc_utilisation_max_z_m": float(z[i]),
                  "mc_utilisation_max_x_m": float(x[i]),
                  "mc_utilisation_share_above_1": share})
     if n_above:
-        low = float(x[above].min())
+        low = float(np.min(x, where=above, initial=np.inf))
         meta["mc_utilisation_above_1_min_x_m"] = low
         meta["mc_utilisation_warning"] = (
             f"the hoop stress exceeds the Mohr-Coulomb strength (utilisation > 1) on "

@@ -158,12 +158,12 @@ def check_stresses(scene, method: str, sigma_eff) -> None:
     tol = SIGN_TOL * stress_scale(scene)
     for arr in sigma_eff:
         arr = np.asarray(arr, dtype=float)
-        bad = ~np.isfinite(arr)
-        if np.any(bad):
-            raise ValueError(f"{what}: the stresses must be finite; got {int(np.sum(bad))} "
-                             "non-finite values (the inputs are beyond double precision or "
-                             "what the solver resolves): use milder inputs")
-        low = float(np.min(arr)) if arr.size else 0.0
+        low, high = (float(np.min(arr)), float(np.max(arr))) if arr.size else (0.0, 0.0)
+        if not (math.isfinite(low) and math.isfinite(high)):   # a NaN reaches both
+            raise ValueError(f"{what}: the stresses must be finite; got "
+                             f"{int(np.sum(~np.isfinite(arr)))} non-finite values (the inputs "
+                             "are beyond double precision or what the solver resolves): use "
+                             "milder inputs")
         if low < -tol:
             raise ValueError(f"{what}: the effective stresses must be compressive (sigma_R + T "
                              f">= 0); got {low:.3g} Pa: the solver did not resolve these inputs; "
