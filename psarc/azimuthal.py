@@ -150,7 +150,8 @@ def horizontal_divergence(family: CentredFamily, k_ratio: float, r, eta, sigma, 
     return (zz_r * x_eta - zz_eta * x_r) / jac + (zx_eta * z_r - zx_r * z_eta) / jac
 
 
-def horizontal_residual_spectral(scene, eta, n_modes: int | None = None, nodes=None, out=None):
+def horizontal_residual_spectral(scene, eta, n_modes: int | None = None, nodes=None, out=None,
+                                 system=None):
     """Plane-strain horizontal-balance residual on every arc of a scene, spectral. [Pa/m]
 
     :func:`horizontal_divergence` of the spectral solution (:func:`spectral_derivatives`),
@@ -169,6 +170,9 @@ def horizontal_residual_spectral(scene, eta, n_modes: int | None = None, nodes=N
         Node values already computed with ``n_modes`` modes (as :func:`sigma_phi_spectral`).
     out : ndarray, shape (n_arcs + 1, len(eta)), optional
         C-contiguous array to write the result into. [Pa/m]
+    system : tuple, optional
+        The scene's :func:`psarc.solvers.spectral.semi_discrete_system` at the nodes' count,
+        if already formed (``solve_accurate(...)["system"]``).
 
     Returns
     -------
@@ -178,7 +182,7 @@ def horizontal_residual_spectral(scene, eta, n_modes: int | None = None, nodes=N
     m = DEFAULT_MODES + max(4, DEFAULT_MODES // 2) if n_modes is None else int(n_modes)
     nodes = solve_nodes(scene, m) if nodes is None else nodes
     ops = horizontal_balance_operators(scene.family, scene.k_ratio, scene.gamma, scene.r,
-                                       nodes.shape[1], eta)
+                                       nodes.shape[1], eta, system)
     out = _applied(nodes, ops, "div", out)
     out /= ops["L"][:, None]
     return out
@@ -241,7 +245,8 @@ def spectral_derivatives(family: CentredFamily, k_ratio: float, gamma: float, r,
             interpolate_parity(d_deta, m, eta, -1))
 
 
-def sigma_phi_spectral(scene, eta, n_modes: int | None = None, nodes=None, out=None):
+def sigma_phi_spectral(scene, eta, n_modes: int | None = None, nodes=None, out=None,
+                       system=None):
     """Effective hoop stress on every arc of a scene at ``eta``, from the spectral solution. [Pa]
 
     ``nodes`` may pass node values already computed with ``n_modes`` modes (e.g. a
@@ -259,6 +264,9 @@ def sigma_phi_spectral(scene, eta, n_modes: int | None = None, nodes=None, out=N
         Node values computed with ``n_modes`` modes. [Pa]
     out : ndarray, shape (n_arcs + 1, len(eta)), optional
         C-contiguous array to write the result into. [Pa]
+    system : tuple, optional
+        The scene's :func:`psarc.solvers.spectral.semi_discrete_system` at the nodes' count,
+        if already formed (``solve_accurate(...)["system"]``).
 
     Returns
     -------
@@ -268,7 +276,7 @@ def sigma_phi_spectral(scene, eta, n_modes: int | None = None, nodes=None, out=N
     m = DEFAULT_MODES + max(4, DEFAULT_MODES // 2) if n_modes is None else int(n_modes)
     nodes = solve_nodes(scene, m) if nodes is None else nodes
     ops = horizontal_balance_operators(scene.family, scene.k_ratio, scene.gamma, scene.r,
-                                       nodes.shape[1], eta)
+                                       nodes.shape[1], eta, system)
     return _applied(nodes, ops, "hoop", out)
 
 

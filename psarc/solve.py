@@ -223,7 +223,8 @@ def solve_accurate_result(scene: Scene, n_modes: int | None = None) -> Result:
     }
 
     def sigma_phi(out):  # the real hoop stress, computed in the table's column
-        sigma_phi_spectral(scene, scene.eta_centres, sol["n_modes"], nodes=sol["nodes"], out=out)
+        sigma_phi_spectral(scene, scene.eta_centres, sol["n_modes"], nodes=sol["nodes"], out=out,
+                           system=sol["system"])
         out -= scene.T
 
     def make_field():  # on first access of Result.field (psarc.result.Lazy)
@@ -231,7 +232,8 @@ def solve_accurate_result(scene: Scene, n_modes: int | None = None) -> Result:
             extra = {"sigma_phi_Pa": sigma_phi}
         else:  # the plane-strain model's horizontal-balance residual (docs/theory-3d.md 1.7a)
             extra = {"horizontal_residual_Pa_m": lambda out: horizontal_residual_spectral(
-                scene, scene.eta_centres, sol["n_modes"], nodes=sol["nodes"], out=out)}
+                scene, scene.eta_centres, sol["n_modes"], nodes=sol["nodes"], out=out,
+                system=sol["system"])}
         return field_table(scene, scene.eta_centres, sol["sigma"], extra)
 
     return Result(case=scene.case, wall=wall_table(scene, sol["wall"], sol["axis"], force),

@@ -205,7 +205,7 @@ def split_is_conditioned(shifted) -> bool:
     return bool(np.isfinite(cond) and cond <= _SPLIT_COND_MAX)
 
 
-def solve_nodes(scene: Scene, m: int, sigma_top=None):
+def solve_nodes(scene: Scene, m: int, sigma_top=None, system=None):
     """Radial stress (effective) at the collocation nodes of every arc of the scene.
 
     ``sigma_top``: effective radial stress on the first arc at the ``m`` nodes (descending
@@ -233,13 +233,17 @@ def solve_nodes(scene: Scene, m: int, sigma_top=None):
     sigma_top : array_like, optional
         Effective radial stress on the first arc at the ``m`` nodes (descending ``eta``);
         default the uniform ``scene.sigma_top_eff``. [Pa]
+    system : tuple, optional
+        ``(M, q, gamma_tau)`` of the scene at ``m`` nodes (:func:`semi_discrete_system`), if
+        already formed.
 
     Returns
     -------
     ndarray, shape (n_arcs + 1, m)
         Effective radial stress at the nodes of every arc. [Pa]
     """
-    M, q, g_tau = semi_discrete_system(scene.family, scene.k_ratio, scene.gamma, m)
+    M, q, g_tau = (semi_discrete_system(scene.family, scene.k_ratio, scene.gamma, m)
+                   if system is None else system)
     tau = march_variable(scene.family, scene.r)
     sigma_top = (np.full(m, scene.sigma_top_eff) if sigma_top is None
                  else np.asarray(sigma_top, dtype=float).reshape(m))
@@ -280,18 +284,20 @@ def solve_accurate(scene: Scene, n_modes: int | None = None, eta_out=None):
     dict with ``sigma`` (effective radial stress at ``eta_out`` on every arc), ``wall`` (at
     ``eta = 1``), ``axis`` (at ``eta = 0``), ``n_modes``, ``error_estimate`` (largest
     difference of the wall stress between the two resolutions, relative to its largest
-    magnitude) and ``nodes`` (the node values at the finer resolution, :func:`solve_nodes`).
+    magnitude), ``nodes`` (the node values at the finer resolution, :func:`solve_nodes`) and
+    ``system`` (its :func:`semi_discrete_system`).
     """
     m1, m2 = resolutions(n_modes, DEFAULT_MODES)
     eta_out = scene.eta_centres if eta_out is None else np.asarray(eta_out, dtype=float)
     coarse_wall = interpolate_even(solve_nodes(scene, m1), m1, [1.0])[:, 0]   # for the estimate
-    nodes = solve_nodes(scene, m2)
+    system = semi_discrete_system(scene.family, scene.k_ratio, scene.gamma, m2)
+    nodes = solve_nodes(scene, m2, system=system)
     ends = interpolate_even(nodes, m2, [1.0, 0.0])
     wall, axis = ends[:, 0], ends[:, 1]
     scale = max(np.max(np.abs(wall)), 1e-300)
     err = float(np.max(np.abs(wall - coarse_wall)) / scale)
     return {"sigma": interpolate_even(nodes, m2, eta_out), "wall": wall, "axis": axis,
-            "n_modes": m2, "error_estimate": err, "nodes": nodes}
+            "n_modes": m2, "error_estimate": err, "nodes": nodes, "system": system}
 
 
 def stress_rotation_coefficients(family: CentredFamily, k_ratio: float, eta):
@@ -329,7 +335,7 @@ def stress_rotation_coefficients(family: CentredFamily, k_ratio: float, eta):
 
 
 def horizontal_balance_operators(family: CentredFamily, k_ratio: float, gamma: float, r, m: int,
-                                 eta):
+                                 eta, system=None):
     r"""The horizontal balance of the spectral solution as matrices acting on its node values.
 
     With :math:`z = L(r)\,\hat z(\eta)`, :math:`z_\eta = L \hat z_\eta`,
@@ -364,6 +370,8 @@ def horizontal_balance_operators(family: CentredFamily, k_ratio: float, gamma: f
         Number of nodes (:func:`psarc.solvers.chebyshev.half_nodes`). [-]
     eta : array_like
         Positions across the arcs. [-]
+    system : tuple, optional
+        ``(M, q, gamma_tau)`` at ``m`` nodes (:func:`semi_discrete_system`), if already formed.
 
     Returns
     -------
@@ -381,14 +389,13 @@ def horizontal_balance_operators(family: CentredFamily, k_ratio: float, gamma: f
     r = np.atleast_1d(np.asarray(r, dtype=float))
     eta = np.atleast_1d(np.asarray(eta, dtype=float))
     k = k_ratio
-    M, q, _ = semi_discrete_system(family, k_ratio, gamma, m)
+    M, q, _ = semi_discrete_system(family, k_ratio, gamma, m) if system is None else system
     D_even, _ = parity_diff_matrices(m)
     I_even = parity_interpolation_matrix(m, eta, 1)
     I_odd = parity_interpolation_matrix(m, eta, -1)
     a, c, a_eta, c_eta = stress_rotation_coefficients(family, k, eta)
     L1 = float(family.scale(1.0))          # the scale of the arc r = 1 (silo: any arc)
-    z1, _ = family.points(1.0, eta)
-    zh = z1 / L1
+    zh = family._z(1.0, eta) / L1          # the z of family.points alone
     zh_eta, xh_eta = (v / L1 for v in family.eta_derivatives(1.0, eta))
     z_r, x_r = family.r_derivatives(eta)
     jac = z_r * xh_eta - zh_eta * x_r
