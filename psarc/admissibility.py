@@ -98,10 +98,14 @@ def _utilisation(a, b, c, J: float):
     np.maximum(s1, c, out=s1)
     np.minimum(a, b, out=a)
     s3 = np.minimum(a, c, out=a)
-    apex = s1 <= 0.0             # no compression: tension (apex) or stress-free; never NaN
-    at_apex = np.where(s3[apex] < 0.0, 1.0, 0.0) if apex.any() else None
-    s3c = np.maximum(s3, 0.0, out=b)
-    s1c = np.maximum(s1, 0.0, out=s1)
+    at_apex = None
+    if s3.size and np.min(s3) > 0.0:   # all compressive, no NaN: s3, s1 are their max(., 0)
+        s3c, s1c = s3, s1
+    else:
+        apex = s1 <= 0.0         # no compression: tension (apex) or stress-free; never NaN
+        at_apex = np.where(s3[apex] < 0.0, 1.0, 0.0) if apex.any() else None
+        s3c = np.maximum(s3, 0.0, out=b)
+        s1c = np.maximum(s1, 0.0, out=s1)
     # sin of the mobilised friction angle, 1 at the apex (all effective tension)
     mobilised = np.subtract(s1c, s3c, out=c)
     with np.errstate(invalid="ignore", divide="ignore"):

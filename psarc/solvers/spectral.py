@@ -149,8 +149,10 @@ def _homogeneous_march(M, tau, u0):
         u = _powers_applied(expm(M * h), u0, n)
         if np.any(eps):
             correction = u @ M.T
-            correction *= eps[:, None]
-            u += correction
+            for i in range(0, n, ROWS_PER_BLOCK):   # eps_i (M u_i), added by blocks of rows
+                block = correction[i:i + ROWS_PER_BLOCK]
+                block *= eps[i:i + ROWS_PER_BLOCK, None]
+                u[i:i + ROWS_PER_BLOCK] += block
         return u
     out = np.empty((n, u0.size))
     out[0] = u0
@@ -252,11 +254,15 @@ def solve_nodes(scene: Scene, m: int, sigma_top=None, system=None):
         v = np.linalg.solve(shifted, q)
         growth = np.exp(g_tau * tau)
         sigma = _homogeneous_march(M, tau, sigma_top - growth[0] * v)
+        highs, lows = [], []   # of each block of rows: the largest and smallest stress
         for i in range(0, sigma.shape[0], ROWS_PER_BLOCK):   # the particular solution
-            sigma[i:i + ROWS_PER_BLOCK] += np.multiply.outer(growth[i:i + ROWS_PER_BLOCK], v)
+            block = sigma[i:i + ROWS_PER_BLOCK]
+            block += np.multiply.outer(growth[i:i + ROWS_PER_BLOCK], v)
+            highs.append(np.max(block))
+            lows.append(np.min(block))
         # the largest |particular| is the product of the largest factors (rounding is monotone)
         p_max = np.max(growth) * np.max(np.abs(v))
-        if p_max <= _SPLIT_CANCEL_MAX * max(np.max(sigma), -np.min(sigma), 1e-300):
+        if p_max <= _SPLIT_CANCEL_MAX * max(np.max(highs), -np.min(lows), 1e-300):
             return sigma
     scale = max(np.max(np.abs(q)) / max(np.max(np.abs(M)), 1e-300), 1e-300)
     aug = np.zeros((m + 1, m + 1))
