@@ -170,16 +170,15 @@ def _branch(fl, sgn, lo, hi):
 
 @dataclass
 class Flow:
-    """The time function of a line piece traced in direction ``d`` (``u`` increasing if
-    ``d = 1``; ``G = d F``, ``tau = d u``).
+    """The time function of a flow traced in direction ``d`` of its label variable ``u``
+    (``u = ln|t - t_R|`` on a line piece, increasing if ``d = 1``; ``G = d F``, ``tau = d u``).
 
-    Attributes: ``t_R`` [m]; ``side`` the sign of ``t - t_R`` on the piece; ``zero`` the
+    Attributes: ``t_R`` [m]; ``side`` the sign of ``t - t_R`` on a line piece; ``zero`` the
     attracting zero of ``G`` (None: ``G`` of one sign, the characteristics reach the end
     ``sink`` of the arcs), ``slope = G'(zero)``; ``fit`` the Chebyshev series of ``1/G`` (or
     of ``h``) in ``eta``, ``H`` its integral from 0; ``branches`` the :class:`Branch` of each
-    side (``-1``, ``1``; one, ``1``, without a zero); ``line`` the piece's
-    ``((z_a + z_b t_R, z_b), (r_a, r_b), c)`` (``z_c`` in ``t - t_R``), ``line_rates`` as given
-    to :func:`flow`.
+    side (``-1``, ``1``; one, ``1``, without a zero; one, ``-1``, with the zero at ``eta = 1``);
+    ``integrands`` ``(u, eta) -> (p, q)`` (:func:`autonomous`).
     """
     t_R: float
     side: float
@@ -190,8 +189,7 @@ class Flow:
     fit: Chebyshev
     H: Chebyshev
     branches: dict
-    line: tuple
-    line_rates: object
+    integrands: object
 
     def coord(self, eta, sgn):
         """The coordinate ``v`` of :class:`Branch` at ``eta``.
@@ -310,32 +308,75 @@ def flow(line, line_rates, d, count):
         return None
     t_R = -ra / rb
     base = ((za + zb * t_R, zb), (ra, rb), c)
+    side = 1.0 if rb > 0.0 else -1.0
 
     def G(eta):   # d F(eta), at t - t_R = 1 (any label: F is autonomous)
         count()
         return d * line_rates(za, rb, eta, c)[0]
 
+    def integrands(u, eta):   # p, q at u = ln|t - t_R| (per unit time d u)
+        xs = side * np.exp(u)
+        _, P, Q = line_rates(base[0][0] + zb * xs, rb * xs, np.minimum(np.maximum(eta, 1e-12),
+                                                                         1.0), c)
+        dx = d * xs
+        return dx * P, dx * Q
+    return autonomous(G, d, integrands, t_R=t_R, side=side)
+
+
+def autonomous(G, d, integrands, end_zero=False, t_R=0.0, side=1.0):
+    """The time function of an autonomous flow ``d eta / dtau = G(eta)`` on [0, 1] (one
+    attracting zero at most, not within 0.02 of an end; or, ``end_zero``, one at ``eta = 1``,
+    where the arcs end, and ``G > 0`` below it), or None where it does not apply.
+
+    Parameters
+    ----------
+    G : callable
+        The speed at an array of ``eta`` (real, or complex about the zero: analytic). [-]
+    d : {1.0, -1.0}
+        The direction of travel, ``tau = d u`` in the label variable ``u``. [-]
+    integrands : callable
+        ``(u, eta) -> (p, q)``: ``P dt/dtau`` [-] and ``Q dt/dtau`` [Pa] at the label variable
+        ``u`` and ``eta``.
+    end_zero : bool, optional
+        The zero is at ``eta = 1`` (``G(1) = 0`` to round-off).
+    t_R : float, optional
+        The label about which a line piece's arcs are similar. [m]
+    side : float, optional
+        The sign of ``t - t_R`` on a line piece. [-]
+
+    Returns
+    -------
+    Flow or None
+        Its fits converged to round-off.
+    """
     e = np.linspace(0.0, 1.0, SAMPLES)
     g = G(np.maximum(e, 1e-12))
     if not np.all(np.isfinite(g)) or not np.any(g):
         return None
-    nz = np.nonzero(g)[0]     # a zero exactly on a sample is bracketed by its neighbours
-    if nz[0] != 0 or nz[-1] != e.size - 1:
-        return None   # a zero at an end of the arcs
-    sgn = np.sign(g[nz])
-    change = np.nonzero(sgn[1:] != sgn[:-1])[0]
+    if end_zero:
+        if not (np.all(g[:-1] > 0.0) and abs(g[-1]) <= 1e-10 * np.max(g)):
+            return None
+        change, sgn = np.zeros(1, int), np.ones(1)
+    else:
+        nz = np.nonzero(g)[0]     # a zero exactly on a sample is bracketed by its neighbours
+        if nz[0] != 0 or nz[-1] != e.size - 1:
+            return None   # a zero at an end of the arcs
+        sgn = np.sign(g[nz])
+        change = np.nonzero(sgn[1:] != sgn[:-1])[0]
     if change.size > 1:
         return None   # more than one zero
     zero, slope = None, 0.0
     if change.size:
         if sgn[0] < 0:
             return None   # G < 0 left of the zero, > 0 right: repelling
-        lo, hi = e[nz[change[0]]], e[nz[change[0] + 1]]
-        zero = brentq(lambda x: float(G(np.array([x]))[0]), lo, hi, xtol=1e-16, rtol=1e-15)
-        if not 0.02 < zero < 0.98:
-            return None
-        count()
-        slope = float(np.imag(d * line_rates(za, rb, np.array([zero + 1e-20j]), c)[0])[0]) / 1e-20
+        if end_zero:
+            zero = 1.0
+        else:
+            lo, hi = e[nz[change[0]]], e[nz[change[0] + 1]]
+            zero = brentq(lambda x: float(G(np.array([x]))[0]), lo, hi, xtol=1e-16, rtol=1e-15)
+            if not 0.02 < zero < 0.98:
+                return None
+        slope = float(np.imag(G(np.array([zero + 1e-20j])))[0]) / 1e-20
         if not slope < 0.0:
             return None
 
@@ -344,8 +385,7 @@ def flow(line, line_rates, d, count):
         # no cancellation
         m = 32
         ring = RING * np.exp(2j * np.pi * np.arange(m) / m)
-        count()
-        a = np.fft.fft(d * line_rates(za, rb, zero + ring, c)[0]) / m / RING ** np.arange(m)
+        a = np.fft.fft(G(zero + ring)) / m / RING ** np.arange(m)
         a = np.real(a[:m // 2])
 
         def h(x):   # 1/G - 1/(G'(x - z))
@@ -363,10 +403,10 @@ def flow(line, line_rates, d, count):
         fit = _fit(lambda x: 1.0 / G(x), 0.0, 1.0, FIT_DEGREES)
     if fit is None:
         return None
-    fl = Flow(t_R, 1.0 if rb > 0.0 else -1.0, d, zero, slope,
-              zero if zero is not None else (1.0 if sgn[0] > 0 else 0.0), fit,
-              fit.integ(lbnd=0.0), {}, base, line_rates)
-    sides = ((1.0, zero, 1.0), (-1.0, 0.0, zero)) if zero is not None else ((1.0, 0.0, 1.0),)
+    fl = Flow(t_R, side, d, zero, slope, zero if zero is not None else
+              (1.0 if sgn[0] > 0 else 0.0), fit, fit.integ(lbnd=0.0), {}, integrands)
+    sides = (((1.0, zero, 1.0),) * (zero < 1.0) + ((-1.0, 0.0, zero),) if zero is not None
+             else ((1.0, 0.0, 1.0),))
     for sg, lo, hi in sides:
         fl.branches[sg] = _branch(fl, sg, lo, hi)
         if fl.branches[sg] is None:
@@ -375,7 +415,7 @@ def flow(line, line_rates, d, count):
 
 
 def trace(fl, x0, eta0, lnG0, J0, rtol, j_scale, count, x1=None):
-    """``eta, ln G, J`` at the end of the characteristics from ``(t0, eta0)`` to the labels
+    """:func:`trace_u` on a line piece, in ``x = t - t_R``: ``eta, ln G, J`` at the end of the characteristics from ``(t0, eta0)`` to the labels
     ``t1`` (``x1`` given), or ``t - t_R, ln G, J`` where they reach the inner end ``eta = 0``
     (``x1`` None), and which were traced (the rest are left to DOP853).
 
@@ -403,19 +443,54 @@ def trace(fl, x0, eta0, lnG0, J0, rtol, j_scale, count, x1=None):
     ok : numpy.ndarray of bool
         Traced here.
     """
-    n = eta0.size
-    sgn = np.ones(n) if fl.zero is None else np.where(eta0 < fl.zero, -1.0, 1.0)
     with np.errstate(divide="ignore", invalid="ignore"):
-        u0 = np.log(np.abs(x0))
-        ok = (np.sign(x0) == fl.side) & np.isfinite(u0) & (eta0 >= 0.0) & (eta0 <= 1.0)
+        u0, u1 = (None if x is None else np.where(np.sign(x) == fl.side, np.log(np.abs(x)),
+                                                  np.nan) for x in (x0, x1))
+    end, lnG, J, ok = trace_u(fl, u0, eta0, lnG0, J0, rtol, j_scale, count, u1)
+    return (end if x1 is not None else fl.side * np.exp(end)), lnG, J, ok
+
+
+def trace_u(fl, u0, eta0, lnG0, J0, rtol, j_scale, count, u1=None):
+    """``eta, ln G, J`` at the end of the characteristics from ``(u0, eta0)`` to the label
+    variable ``u1`` (given), or ``u, ln G, J`` where they reach the inner end ``eta = 0``
+    (``u1`` None), and which were traced (the rest are left to DOP853).
+
+    Parameters
+    ----------
+    fl : Flow
+        From :func:`autonomous`.
+    u0 : numpy.ndarray
+        The label variable at the start (NaN: not traced). [-]
+    eta0, lnG0, J0 : numpy.ndarray
+        Start values: [-], [-], [Pa].
+    rtol : float
+        Tolerance of ``ln G`` (absolute) and of ``J`` (relative to ``j_scale + |J|``). [-]
+    j_scale : float
+        The stress scale of the tolerance on ``J``. [Pa]
+    count : callable
+        Called once per rate evaluation.
+    u1 : numpy.ndarray, optional
+        The label variable at the end. [-]
+
+    Returns
+    -------
+    end, lnG, J : numpy.ndarray
+        ``eta`` [-] at ``u1``, or ``u`` [-] at ``eta = 0``; ``ln G`` [-], ``J`` [Pa].
+    ok : numpy.ndarray of bool
+        Traced here.
+    """
+    n = eta0.size
+    sgn = (np.where(eta0 < fl.zero, -1.0, 1.0) if len(fl.branches) == 2
+           else np.full(n, next(iter(fl.branches))))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ok = np.isfinite(u0) & (eta0 >= 0.0) & (eta0 <= 1.0)
         v0 = fl.coord(np.clip(eta0, 0.0, 1.0), sgn)
-        if x1 is None:    # to the inner end: G < 0 on the arcs
+        if u1 is None:    # to the inner end: G < 0 on the arcs
             if fl.zero is not None or fl.sink != 0.0:
                 ok[:] = False
             span = -v0
         else:
-            ok &= np.sign(x1) == fl.side
-            span = fl.d * (np.log(np.abs(x1)) - u0)
+            span = fl.d * (u1 - u0)
             if fl.zero is None:   # not beyond the end of the arcs
                 b = fl.branches[1.0]
                 v1 = v0 + span
@@ -427,19 +502,19 @@ def trace(fl, x0, eta0, lnG0, J0, rtol, j_scale, count, x1=None):
     lnG = np.where(ok, lnG0 + L, np.nan)
     with np.errstate(over="ignore", invalid="ignore"):
         J = np.where(ok, J0 * np.exp(-L) + Jend, np.nan)
-        if x1 is not None:
+        if u1 is not None:
             end = _eta(fl, fl.advance(v0, span), sgn)
             end = np.where(span == 0.0, eta0, end)
         else:
-            end = fl.side * np.exp(u0 + fl.d * span)
+            end = u0 + fl.d * span
     ok &= np.isfinite(lnG) & np.isfinite(J) & np.isfinite(end)
     return end, lnG, J, ok
 
 
 def _eta(fl, v, sgn):
     """``eta`` at the coordinates ``v`` (rows of ``sgn``'s sides). [-]"""
-    if fl.zero is None:
-        b = fl.branches[1.0]
+    if len(fl.branches) == 1:
+        b = next(iter(fl.branches.values()))
         return b.eta(np.clip(v, b.lo, b.hi))
     out = np.empty(v.shape)
     for sg, b in fl.branches.items():
@@ -455,7 +530,6 @@ def _quadrature(fl, idx, u0, v0, span, sgn, rtol, j_scale, count, ok):
     n = u0.size
     L, Jend = np.zeros(n), np.zeros(n)
     x, C, w, T = panel_rule(PANEL_POINTS)
-    (za, zb), (_, rb), c = fl.line
     rows = []   # (characteristic, panel start, dL, b)
     ch, a, b = idx, np.zeros(idx.size), span[idx]
     for _ in range(MAX_ROUNDS):
@@ -466,11 +540,7 @@ def _quadrature(fl, idx, u0, v0, span, sgn, rtol, j_scale, count, ok):
         s = (a + hw)[:, None] + hw[:, None] * x[None, :]     # time from the start
         sg = sgn[ch, None] * np.ones(x.size)
         eta = _eta(fl, fl.advance(v0[ch, None], s), sg)
-        xs = fl.side * np.exp(u0[ch, None] + fl.d * s)
-        _, P, Q = fl.line_rates(za + zb * xs, rb * xs, np.minimum(np.maximum(eta, 1e-12), 1.0),
-                                c)
-        dx = fl.d * xs
-        p, q = dx * P, dx * Q
+        p, q = fl.integrands(u0[ch, None] + fl.d * s, eta)
         Lloc = (p @ C.T) * hw[:, None]
         dL = Lloc[:, -1]
         with np.errstate(over="ignore", invalid="ignore"):
