@@ -20,6 +20,7 @@ from scipy.integrate import solve_ivp
 from ..annular_arcs import LINE, arc_parameters, unit_normal
 from .dop853 import DenseOutput, dop853
 from .lineflow import merge, trace_part
+from .pencilflow import trace_pencil
 
 RTOL = 1e-9          # DOP853 relative tolerance along the characteristics
 #: Budget of rate evaluations of one solve, each an evaluation on all the characteristics still
@@ -32,6 +33,8 @@ MAX_EVALS = 6000
 GRADING = 0.3
 #: Line pieces by the flow of :mod:`psarc.solvers.lineflow` (False: by DOP853, the tests' reference)
 LINE_FLOW = True
+#: Pencils by the flow of :mod:`psarc.solvers.pencilflow` (False: by DOP853, the tests' reference)
+PENCIL_FLOW = True
 
 
 def _is_axis(piece) -> bool:
@@ -204,7 +207,7 @@ def rates(p, dp, eta, s: int, theta_w: float, k_ratio: float, gamma: float, line
     turn = theta_w - tha
     if line:
         return line_rates(zc, R, eta, (tha, turn, zc_t, s * xc_t, R_t, k_ratio, gamma * s))
-    eta = np.asarray(eta, dtype=float)
+    eta = np.asarray(eta, dtype=np.result_type(eta, float))   # (complex: the pencil's flow)
     th = eta * turn + tha
     st, ct = np.sin(th), np.cos(th)
     # h = cos x_t + s sin z_t = s (w1 + R_t) and m = m0 + R theta_t (the theta_t terms of h and
@@ -343,7 +346,8 @@ class Tracer:
         lnG0, J0 : numpy.ndarray
             ``ln G`` [-] and ``J`` [Pa] at ``t0``.
         flow : bool, optional
-            On a line piece, the flow of :mod:`psarc.solvers.lineflow` where it applies.
+            The flow of :mod:`psarc.solvers.lineflow` (:mod:`~psarc.solvers.pencilflow` on a
+            pencil) where it applies.
 
         Returns
         -------
@@ -353,13 +357,17 @@ class Tracer:
         ts = self.t_sing.get(j)
         if ts is not None:    # similar arcs (a line piece): in ln(t - ts)
             return tuple(self._line_batch(j, [self._up_part(ts, t0, t1, eta0, lnG0, J0)], flow))
-        if flow and LINE_FLOW and self.table.tables[j][0] == LINE:   # DOP853 in t where it fails
-            y, rest = self._flow(j, None, args := (t0, t1, eta0, lnG0, J0))
+        line = self.table.tables[j][0] == LINE
+        if flow and (LINE_FLOW if line else PENCIL_FLOW):   # DOP853 in t where it fails
+            args = (t0, t1, eta0, lnG0, J0)
+            y, rest = self._flow(j, None, args) if line else trace_pencil(
+                self.__dict__.setdefault("_flows", {}), self.table, j, rates, args, self.args,
+                self.rtol, self.stress_scale, self._count)
             if rest.size:
                 y[:, rest] = self.up_in_t(j, *(a[rest] for a in args), flow=False)
             return tuple(y)
         span, delta = t1 - t0, None
-        if self.table.tables[j][0] != LINE:   # a pencil: each in ln(t - t0 + delta) (GRADING)
+        if not line:   # a pencil: each in ln(t - t0 + delta) (GRADING)
             vel0 = np.maximum(np.abs(self._rates(j, t0, eta0)[0]), 1e-300)
             delta = np.where(span > 0.0, np.minimum(GRADING / vel0, 10.0 * span), 1.0)
 

@@ -1,0 +1,204 @@
+r"""The characteristics of an annular family on a pencil, as one autonomous flow
+(docs/theory-insert.md I-11, I-12).
+
+A pencil's arcs (:class:`psarc.solvers.tracing.ArcTable`) all pass through the wall point
+``W`` with the wall's normal there: they are circles tangent to one another at ``W``, similar
+about it. In ``u = ln R(t)`` and the absolute arc angle ``theta = theta_a + eta (theta_w -
+theta_a)`` the speed of the characteristics is a function of ``theta`` alone,
+
+.. math:: \frac{d\theta}{du} = \left(\theta_a'(1 - \eta) + \frac{b}{a}(\theta_w - \theta_a)
+    \right)\frac{R}{R_t},
+
+which vanishes at the wall, ``theta = theta_w``, an attracting zero at the end of the arcs. In
+``e = (theta - theta_a(t_lo)) / (theta_w - theta_a(t_lo))`` (``eta`` on the lowest arc) it is
+the flow of :func:`psarc.solvers.lineflow.autonomous` with its zero at ``e = 1``; the labels
+follow from ``R`` in closed form: with ``D = a_0 + l d`` (``a_0 = Q_0 - W``, ``l = t_hi - t``),
+``R = -|D|^2 / (2 D.n_w)`` is ``l^2 + 2 b l + c = 0``, ``b = a_0.d + R d.n_w``,
+``c = |a_0|^2 + 2 R a_0.n_w``, one of whose roots is the piece's (:func:`pencil_flow` takes the
+one that holds at both ends). Where ``R`` is not monotone on the piece, the flow does not apply
+or a characteristic leaves the arcs through their inner end, the tracer integrates with DOP853.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .lineflow import autonomous, trace_u
+
+#: Labels at which ``R_t`` is checked for one sign, and the two roots of ``t(R)``. [-]
+CHECKS = 33
+
+
+class PencilMap:
+    """The label variable ``u = ln R`` and the flow's ``e`` of pencil ``j`` of ``table``
+    (:class:`psarc.solvers.tracing.ArcTable`), and their inverses.
+
+    Parameters
+    ----------
+    table : ArcTable
+        The family's arcs.
+    j : int
+        Piece index (a pencil).
+    theta_w : float
+        The wall angle of the arcs. [rad]
+    """
+
+    def __init__(self, table, j, theta_w):
+        _, W, a0, d, t_hi, _ = table.tables[j]
+        self.table, self.j, self.t_hi, self.theta_w = table, j, float(t_hi), float(theta_w)
+        n_w = table.n_w
+        self.k = (float(a0 @ d), float(d @ n_w), float(a0 @ a0), float(a0 @ n_w))
+        self.root = 1.0
+        self.t_lo = float(table.family.pieces[j].t_lo)
+        (_, _, _, tha), _ = self.arcs(np.array([self.t_lo]))
+        self.th_lo = float(tha[0])
+
+    def arcs(self, t):
+        """The arc parameters and their t-derivatives at the labels ``t`` [m]
+        (:class:`psarc.solvers.tracing.ArcTable`)."""
+        return self.table(self.j, t)
+
+    def t_of_R(self, R):
+        """The label of the arc of radius ``R`` [m]: ``l = -b - root sqrt(b^2 - c)``.
+
+        Parameters
+        ----------
+        R : numpy.ndarray
+            Radii. [m]
+
+        Returns
+        -------
+        numpy.ndarray
+            Labels. [m]
+        """
+        ad, dn, aa, an = self.k
+        b = ad + R * dn
+        c = aa + 2.0 * R * an
+        sq = np.sqrt(np.maximum(b * b - c, 0.0))
+        # the root without cancellation, the other from the product of the roots c
+        far = -(b + np.copysign(sq, b))
+        near = c / far
+        same = (np.sign(b) >= 0.0) == (self.root > 0.0)    # far is -b - root sq
+        return self.t_hi - np.where(same, far, near)
+
+    def e_of(self, t, eta):
+        """``e`` of the points ``(t, eta)`` (``theta`` in the lowest arc's ``eta``). [-]"""
+        tha = self.arcs(t)[0][3]
+        turn0 = self.theta_w - self.th_lo
+        return ((tha - self.th_lo) + eta * (self.theta_w - tha)) / turn0
+
+    def eta_of(self, t, e):
+        """``eta`` of the points ``(t, e)``. [-]"""
+        tha = self.arcs(t)[0][3]
+        return ((self.th_lo - tha) + e * (self.theta_w - self.th_lo)) / (self.theta_w - tha)
+
+
+def pencil_flow(table, j, rates, args, count):
+    """The flow of the characteristics of pencil ``j`` traced up (``t`` increasing), or None
+    where it does not apply (``R_t`` not of one sign on the piece, ``t(R)`` not matching at its
+    ends, the speed not positive below the wall or not vanishing there, a fit that does not
+    converge).
+
+    Parameters
+    ----------
+    table : ArcTable
+        The family's arcs.
+    j : int
+        Piece index (a pencil).
+    rates : callable
+        :func:`psarc.solvers.tracing.rates`.
+    args : tuple
+        ``(s, theta_w, k_ratio, gamma)`` of :func:`psarc.solvers.tracing.rates` [-, rad, -,
+        N/m3].
+    count : callable
+        Called once per rate evaluation.
+
+    Returns
+    -------
+    tuple (Flow, PencilMap) or None
+    """
+    pm = PencilMap(table, j, args[1])
+    t = np.linspace(pm.t_lo, pm.t_hi, CHECKS)
+    (_, _, R, _), (_, _, R_t, _) = pm.arcs(t)
+    if not (np.all(R_t > 0.0) or np.all(R_t < 0.0)) or not np.all(np.isfinite(R)):
+        return None
+    d = 1.0 if R_t[0] > 0.0 else -1.0
+    tol = 1e-10 * (pm.t_hi - pm.t_lo)
+    for root in (1.0, -1.0):
+        pm.root = root
+        if np.max(np.abs(pm.t_of_R(R) - t)) <= tol:
+            break
+    else:
+        return None
+    p_lo, dp_lo = pm.arcs(np.array([pm.t_lo]))
+    p_lo = tuple(None if v is None else v[0] for v in p_lo)
+    dp_lo = tuple(v[0] for v in dp_lo)
+    tha_t, turn = dp_lo[3], pm.theta_w - p_lo[3]
+    scale = d * p_lo[2] / dp_lo[2]     # d u/dt = R_t / R, du = d tau
+
+    def G(e):   # d e / d tau on the lowest arc, where eta = e (any label: autonomous)
+        count()
+        return scale * (rates(p_lo, dp_lo, e, *args)[0] + (tha_t / turn) * (1.0 - e))
+
+    def integrands(u, e):
+        R = np.exp(u)
+        t = pm.t_of_R(R)
+        p, dp = pm.arcs(t)
+        eta = ((pm.th_lo - p[3]) + e * (pm.theta_w - pm.th_lo)) / (pm.theta_w - p[3])
+        _, P, Q = rates(p, dp, np.minimum(np.maximum(eta, 1e-12), 1.0), *args)
+        dt = d * R / dp[2]
+        return dt * P, dt * Q
+
+    fl = autonomous(G, d, integrands, end_zero=True)
+    return None if fl is None else (fl, pm)
+
+
+def trace_pencil(flows, table, j, rates, args, rate_args, rtol, j_scale, count):
+    """Characteristics of pencil ``j`` traced up to labels ``t1`` (``args = (t0, t1, eta0,
+    lnG0, J0)``) by the flow: ``eta, ln G, J`` at the end, and the indices of the
+    characteristics not traced (left to DOP853).
+
+    Parameters
+    ----------
+    flows : dict
+        The flows built so far (:func:`pencil_flow`, by ``(j, "pencil")``; updated here).
+    table : ArcTable
+        The family's arcs.
+    j : int
+        Piece index (a pencil).
+    rates : callable
+        :func:`psarc.solvers.tracing.rates`.
+    args : tuple of numpy.ndarray
+        ``(t0, t1, eta0, lnG0, J0)`` [m, m, -, -, Pa].
+    rate_args : tuple
+        ``(s, theta_w, k_ratio, gamma)`` of :func:`psarc.solvers.tracing.rates`.
+    rtol : float
+        The tracer's tolerance. [-]
+    j_scale : float
+        Its stress scale. [Pa]
+    count : callable
+        Called once per rate evaluation.
+
+    Returns
+    -------
+    y : numpy.ndarray
+        Shape ``(3, n)``, NaN where not traced.
+    rest : numpy.ndarray of int
+        The characteristics not traced.
+    """
+    t0, t1, eta0, lnG0, J0 = args
+    y = np.full((3, t0.size), np.nan)
+    key = (j, "pencil")
+    if key not in flows:
+        flows[key] = pencil_flow(table, j, rates, rate_args, count) if t0.size else None
+    if flows[key] is None:
+        return y, np.arange(t0.size)
+    fl, pm = flows[key]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u0, u1 = (np.log(pm.arcs(t)[0][2]) for t in (t0, t1))
+    e0 = pm.e_of(t0, eta0)
+    e0 = np.where(eta0 <= 1.0, np.minimum(e0, 1.0), e0)    # the wall's round-off
+    end, lnG, J, ok = trace_u(fl, u0, e0, lnG0, J0, rtol, j_scale, count, u1)
+    eta1 = np.where(t1 == t0, eta0, pm.eta_of(t1, end))
+    ok &= (eta1 >= 0.0) & (eta1 <= 1.0 + 1e-12)
+    y[0], y[1], y[2] = eta1, lnG, J
+    return y, np.nonzero(~ok)[0]
