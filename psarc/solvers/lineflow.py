@@ -139,7 +139,7 @@ def _monomials(n):
 def _branch(fl, sgn, lo, hi):
     """The :class:`Branch` of the side ``sgn`` (``eta`` in ``[lo, hi]``): pieces of degree
     ``BRANCH_DEGREE``, halved until their last two Chebyshev coefficients are below 1e-14;
-    None if that needs pieces narrower than 2^-24 of the range."""
+    None if that needs pieces narrower than 2^-37 of the range."""
     v_ends = fl.coord(np.array([lo, hi]), sgn)
     v_lo, v_hi = float(np.min(v_ends)), float(np.max(v_ends))
     n = BRANCH_DEGREE + 1
@@ -148,7 +148,7 @@ def _branch(fl, sgn, lo, hi):
     a = np.linspace(v_lo, v_hi, 33)
     a, b = a[:-1], a[1:]
     done = []   # (start, end, Chebyshev coefficients)
-    for _ in range(20):
+    for _ in range(32):
         v = 0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * xk
         e = _invert(fl, v.ravel(), sgn, lo, hi)
         if e is None:
@@ -273,7 +273,8 @@ def _invert(fl, v, sgn, lo, hi):
         a, b = np.where(val < 0.0, e, a), np.where(val > 0.0, e, b)
         with np.errstate(divide="ignore", invalid="ignore"):
             step = e - val / (rise * der)
-        if np.all(np.abs(step - e) <= 1e-15):
+        # converged: a step within 1e-15, or within the round-off of the coordinate's log
+        if np.all(np.abs(step - e) <= 1e-15 * (1.0 + 1.0 / np.abs(der))):
             return step
         e = np.where((step >= a) & (step <= b), step, 0.5 * (a + b))
     return None
