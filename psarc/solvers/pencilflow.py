@@ -30,7 +30,7 @@ CHECKS = 33
 
 class PencilMap:
     """The label variable ``u = ln R`` and the flow's ``e`` of pencil ``j`` of ``table``
-    (:class:`psarc.solvers.tracing.ArcTable`), and their inverses.
+    (:class:`psarc.solvers.tracing.ArcTable`), and their inverses, in ``l = t_hi - t``.
 
     Parameters
     ----------
@@ -40,25 +40,26 @@ class PencilMap:
         Piece index (a pencil).
     theta_w : float
         The wall angle of the arcs. [rad]
+    pencil_arcs : callable
+        :func:`psarc.solvers.tracing.pencil_arcs`.
     """
 
-    def __init__(self, table, j, theta_w):
+    def __init__(self, table, j, theta_w, pencil_arcs):
         _, W, a0, d, t_hi, _ = table.tables[j]
-        self.table, self.j, self.t_hi, self.theta_w = table, j, float(t_hi), float(theta_w)
+        self.t_hi, self.theta_w, self.pencil_arcs = float(t_hi), float(theta_w), pencil_arcs
         n_w = table.n_w
+        self.ab, self.c = table.pencil_d(j, 0.0, 1.0), table.pencil_c(j)   # D's rows in l
         self.k = (float(a0 @ d), float(d @ n_w), float(a0 @ a0), float(a0 @ n_w))
-        self.root = 1.0
-        self.t_lo = float(table.family.pieces[j].t_lo)
-        (_, _, _, tha), _ = self.arcs(np.array([self.t_lo]))
-        self.th_lo = float(tha[0])
+        self.root, self.far = 1.0, None
+        self.l_lo = self.t_hi - float(table.family.pieces[j].t_lo)
+        self.th_lo = float(self.arcs(np.array([self.l_lo]))[0][3][0])
 
-    def arcs(self, t):
-        """The arc parameters and their t-derivatives at the labels ``t`` [m]
-        (:class:`psarc.solvers.tracing.ArcTable`)."""
-        return self.table(self.j, t)
+    def arcs(self, l):
+        """:func:`psarc.solvers.tracing.pencil_arcs` at ``l = t_hi - t`` [m]."""
+        return self.pencil_arcs(*(a + b * l for a, b in self.ab), self.c)
 
-    def t_of_R(self, R):
-        """The label of the arc of radius ``R`` [m]: ``l = -b - root sqrt(b^2 - c)``.
+    def l_of_R(self, R):
+        """``l = t_hi - t`` of the arc of radius ``R`` [m]: ``l = -b - root sqrt(b^2 - c)``.
 
         Parameters
         ----------
@@ -68,31 +69,26 @@ class PencilMap:
         Returns
         -------
         numpy.ndarray
-            Labels. [m]
+            ``l``. [m]
         """
         ad, dn, aa, an = self.k
         b = ad + R * dn
         c = aa + 2.0 * R * an
-        sq = np.sqrt(np.maximum(b * b - c, 0.0))
         # the root without cancellation, the other from the product of the roots c
-        far = -(b + np.copysign(sq, b))
-        near = c / far
-        same = (np.sign(b) >= 0.0) == (self.root > 0.0)    # far is -b - root sq
-        return self.t_hi - np.where(same, far, near)
+        far = np.copysign(np.sqrt(np.maximum(b * b - c, 0.0)), b)
+        far += b
+        far *= -1.0
+        if self.far is not None:     # b of one sign on the piece: the root known
+            return far if self.far else c / far
+        same = (np.sign(b) >= 0.0) == (self.root > 0.0)    # far is -b - root sqrt
+        return np.where(same, far, c / far)
 
-    def e_of(self, t, eta):
-        """``e`` of the points ``(t, eta)`` (``theta`` in the lowest arc's ``eta``). [-]"""
-        tha = self.arcs(t)[0][3]
-        turn0 = self.theta_w - self.th_lo
-        return ((tha - self.th_lo) + eta * (self.theta_w - tha)) / turn0
-
-    def eta_of(self, t, e):
-        """``eta`` of the points ``(t, e)``. [-]"""
-        tha = self.arcs(t)[0][3]
+    def eta_of(self, tha, e):
+        """``eta`` of the points ``e`` on the arcs of angle ``tha`` at the inner end. [-]"""
         return ((self.th_lo - tha) + e * (self.theta_w - self.th_lo)) / (self.theta_w - tha)
 
 
-def pencil_flow(table, j, rates, args, count):
+def pencil_flow(table, j, kernels, args, count):
     """The flow of the characteristics of pencil ``j`` traced up (``t`` increasing), or None
     where it does not apply (``R_t`` not of one sign on the piece, ``t(R)`` not matching at its
     ends, the speed not positive below the wall or not vanishing there, a fit that does not
@@ -104,8 +100,8 @@ def pencil_flow(table, j, rates, args, count):
         The family's arcs.
     j : int
         Piece index (a pencil).
-    rates : callable
-        :func:`psarc.solvers.tracing.rates`.
+    kernels : tuple
+        :func:`psarc.solvers.tracing.pencil_arcs` and :func:`~psarc.solvers.tracing.rates`.
     args : tuple
         ``(s, theta_w, k_ratio, gamma)`` of :func:`psarc.solvers.tracing.rates` [-, rad, -,
         N/m3].
@@ -116,20 +112,23 @@ def pencil_flow(table, j, rates, args, count):
     -------
     tuple (Flow, PencilMap) or None
     """
-    pm = PencilMap(table, j, args[1])
-    t = np.linspace(pm.t_lo, pm.t_hi, CHECKS)
-    (_, _, R, _), (_, _, R_t, _) = pm.arcs(t)
+    pencil_arcs, rates = kernels
+    pm = PencilMap(table, j, args[1], pencil_arcs)
+    ls = np.linspace(0.0, pm.l_lo, CHECKS)
+    (_, _, R, _), (_, _, R_t, _) = pm.arcs(ls)
     if not (np.all(R_t > 0.0) or np.all(R_t < 0.0)) or not np.all(np.isfinite(R)):
         return None
     d = 1.0 if R_t[0] > 0.0 else -1.0
-    tol = 1e-10 * (pm.t_hi - pm.t_lo)
     for root in (1.0, -1.0):
         pm.root = root
-        if np.max(np.abs(pm.t_of_R(R) - t)) <= tol:
+        if np.max(np.abs(pm.l_of_R(R) - ls)) <= 1e-10 * pm.l_lo:
             break
     else:
         return None
-    p_lo, dp_lo = pm.arcs(np.array([pm.t_lo]))
+    b = pm.k[0] + R * pm.k[1]
+    if np.all(b > 0.0) or np.all(b < 0.0):
+        pm.far = (b[0] > 0.0) == (root > 0.0)
+    p_lo, dp_lo = pm.arcs(np.array([pm.l_lo]))
     p_lo = tuple(None if v is None else v[0] for v in p_lo)
     dp_lo = tuple(v[0] for v in dp_lo)
     tha_t, turn = dp_lo[3], pm.theta_w - p_lo[3]
@@ -141,9 +140,8 @@ def pencil_flow(table, j, rates, args, count):
 
     def integrands(u, e):
         R = np.exp(u)
-        t = pm.t_of_R(R)
-        p, dp = pm.arcs(t)
-        eta = ((pm.th_lo - p[3]) + e * (pm.theta_w - pm.th_lo)) / (pm.theta_w - p[3])
+        p, dp = pm.arcs(pm.l_of_R(R))
+        eta = pm.eta_of(p[3], e)
         _, P, Q = rates(p, dp, np.minimum(np.maximum(eta, 1e-12), 1.0), *args)
         dt = d * R / dp[2]
         return dt * P, dt * Q
@@ -152,7 +150,7 @@ def pencil_flow(table, j, rates, args, count):
     return None if fl is None else (fl, pm)
 
 
-def trace_pencil(flows, table, j, rates, args, rate_args, rtol, j_scale, count):
+def trace_pencil(flows, table, j, kernels, args, rate_args, rtol, j_scale, count):
     """Characteristics of pencil ``j`` traced up to labels ``t1`` (``args = (t0, t1, eta0,
     lnG0, J0)``) by the flow: ``eta, ln G, J`` at the end, and the indices of the
     characteristics not traced (left to DOP853).
@@ -165,8 +163,8 @@ def trace_pencil(flows, table, j, rates, args, rate_args, rtol, j_scale, count):
         The family's arcs.
     j : int
         Piece index (a pencil).
-    rates : callable
-        :func:`psarc.solvers.tracing.rates`.
+    kernels : tuple
+        :func:`psarc.solvers.tracing.pencil_arcs` and :func:`~psarc.solvers.tracing.rates`.
     args : tuple of numpy.ndarray
         ``(t0, t1, eta0, lnG0, J0)`` [m, m, -, -, Pa].
     rate_args : tuple
@@ -189,16 +187,18 @@ def trace_pencil(flows, table, j, rates, args, rate_args, rtol, j_scale, count):
     y = np.full((3, t0.size), np.nan)
     key = (j, "pencil")
     if key not in flows:
-        flows[key] = pencil_flow(table, j, rates, rate_args, count) if t0.size else None
+        flows[key] = pencil_flow(table, j, kernels, rate_args, count) if t0.size else None
     if flows[key] is None:
         return y, np.arange(t0.size)
     fl, pm = flows[key]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        u0, u1 = (np.log(pm.arcs(t)[0][2]) for t in (t0, t1))
-    e0 = pm.e_of(t0, eta0)
+    (_, _, R0, tha0), _ = pm.arcs(pm.t_hi - t0)
+    (_, _, R1, tha1), _ = pm.arcs(pm.t_hi - t1)
+    e0 = ((tha0 - pm.th_lo) + eta0 * (pm.theta_w - tha0)) / (pm.theta_w - pm.th_lo)
     e0 = np.where(eta0 <= 1.0, np.minimum(e0, 1.0), e0)    # the wall's round-off
-    end, lnG, J, ok = trace_u(fl, u0, e0, lnG0, J0, rtol, j_scale, count, u1)
-    eta1 = np.where(t1 == t0, eta0, pm.eta_of(t1, end))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        end, lnG, J, ok = trace_u(fl, np.log(R0), e0, lnG0, J0, rtol, j_scale, count,
+                                  np.log(R1))
+    eta1 = np.where(t1 == t0, eta0, pm.eta_of(tha1, end))
     ok &= (eta1 >= 0.0) & (eta1 <= 1.0 + 1e-12)
     y[0], y[1], y[2] = eta1, lnG, J
     return y, np.nonzero(~ok)[0]

@@ -361,7 +361,7 @@ class Tracer:
         if flow and (LINE_FLOW if line else PENCIL_FLOW):   # DOP853 in t where it fails
             args = (t0, t1, eta0, lnG0, J0)
             y, rest = self._flow(j, None, args) if line else trace_pencil(
-                self.__dict__.setdefault("_flows", {}), self.table, j, rates, args, self.args,
+                self.__dict__.setdefault("_flows", {}), self.table, j, (pencil_arcs, rates), args, self.args,
                 self.rtol, self.stress_scale, self._count)
             if rest.size:
                 y[:, rest] = self.up_in_t(j, *(a[rest] for a in args), flow=False)
