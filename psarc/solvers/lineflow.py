@@ -48,7 +48,7 @@ from scipy.optimize import brentq
 PANEL_POINTS = 17
 #: Tolerance of a panel's error estimate (its last two Chebyshev coefficients), relative to the
 #: tracer's. [-]
-SAFETY = 0.1
+SAFETY = 1.0
 #: Where a characteristic's first panel is split (the rest are halved), a fraction of it. [-]
 FIRST_SPLIT = 0.25
 #: Rounds of panel halving before a characteristic is handed to DOP853. [-]
