@@ -37,7 +37,7 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.polynomial import Chebyshev
@@ -190,6 +190,7 @@ class Flow:
     H: Chebyshev
     branches: dict
     integrands: object
+    tables: dict = field(default_factory=dict)
 
     def coord(self, eta, sgn):
         """The coordinate ``v`` of :class:`Branch` at ``eta``.
@@ -248,22 +249,28 @@ def _fit(f, lo, hi, degrees, scale=0.0):
 def _invert(fl, v, sgn, lo, hi):
     """``eta`` in ``[lo, hi]`` with ``coord(eta) = v`` (monotone): Newton-Raphson kept in the
     bracket (bisection where a step leaves it)."""
+    # H and the fit in one Clenshaw recurrence (their domain [0, 1])
+    both = np.zeros((fl.H.coef.size, 2))
+    both[:, 0], both[:fl.fit.coef.size, 1] = fl.H.coef, fl.fit.coef
     if fl.zero is None:
         def f(e):
-            return fl.H(e) - v, fl.fit(e)
+            H, fit = _cheb.chebval(2.0 * e - 1.0, both)
+            return H - v, fit
     else:
         with np.errstate(divide="ignore"):
             lv = np.log(v)
 
         def f(e):
             dz = e - fl.zero
+            H, fit = _cheb.chebval(2.0 * e - 1.0, both)
             with np.errstate(divide="ignore", invalid="ignore"):
-                return (np.log(np.abs(dz)) + fl.slope * fl.H(e) - lv,
-                        1.0 / dz + fl.slope * fl.fit(e))
-    # the start: interpolated in a table of the coordinate (monotone in eta)
-    grid = lo + (hi - lo) * 0.5 * (1.0 - np.cos(np.linspace(0.0, np.pi, 257)[1:-1]))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        key = fl.coord(grid, sgn)
+                return np.log(np.abs(dz)) + fl.slope * H - lv, 1.0 / dz + fl.slope * fit
+    # the start: interpolated in a table of the coordinate (monotone in eta; one per side)
+    if (lo, hi) not in fl.tables:
+        grid = lo + (hi - lo) * 0.5 * (1.0 - np.cos(np.linspace(0.0, np.pi, 257)[1:-1]))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            fl.tables[(lo, hi)] = grid, fl.coord(grid, sgn)
+    grid, key = fl.tables[(lo, hi)]
     rise = 1.0 if key[-1] > key[0] else -1.0
     e = np.interp(rise * v, rise * key, grid)
     a, b = np.full(v.shape, lo), np.full(v.shape, hi)
