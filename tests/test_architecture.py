@@ -30,7 +30,7 @@ LAYERS = (
                      "psarc.solvers.newton",
                      "psarc.classical*", "psarc._deprecated")),
     ("model", ("psarc.grid", "psarc.scene", "psarc.solvers.spectral", "psarc.solvers.tracing",
-               "psarc.solvers.lineflow",
+               "psarc.solvers.lineflow", "psarc.solvers.pencilflow",
                "psarc.solvers.characteristics", "psarc.solvers.projected", "psarc.azimuthal",
                "psarc.result", "psarc.vessel", "psarc.loads", "psarc.rathole",
                "psarc.admissibility")),
@@ -266,7 +266,7 @@ FULLY_DOCUMENTED = ("psarc.solvers.march", "psarc.solvers.spectral", "psarc.solv
                     "psarc.similarity", "psarc.compare", "psarc.azimuthal", "psarc.geometry",
                     "psarc.solvers.projected", "psarc.annular", "psarc.annular_arcs",
                     "psarc.rathole", "psarc.solvers.characteristics", "psarc.solvers.tracing",
-                    "psarc.solvers.lineflow",
+                    "psarc.solvers.lineflow", "psarc.solvers.pencilflow",
                     "psarc.sweep")
 
 

@@ -124,9 +124,7 @@ def test_characteristics_leaving_the_pencil_inwards_are_left_to_dop853(monkeypat
     mid = 0.5 * (piece.t_lo + piece.t_hi)
     t0, t1 = np.array([mid, mid, piece.t_lo]), np.array([piece.t_hi, piece.t_lo, piece.t_hi])
     eta0, zero = np.array([0.3, 0.3, 0.6]), np.zeros(3)
-    y, rest = pencilflow.trace_pencil(tr.__dict__.setdefault("_flows", {}), tr.table, j,
-                                      (pencil_arcs, rates), (t0, t1, eta0, zero, zero), tr.args,
-                                      tr.rtol, tr.stress_scale, tr._count)
+    y, rest = pencilflow.trace_pencil(tr, j, (t0, t1, eta0, zero, zero), (pencil_arcs, rates))
     np.testing.assert_array_equal(rest, [1])
     got = tr.up_in_t(j, t0, t1, eta0, zero, zero)
     monkeypatch.setattr(tracing, "PENCIL_FLOW", False)

@@ -423,9 +423,10 @@ def autonomous(G, d, integrands, end_zero=False, t_R=0.0, side=1.0):
 
 
 def trace(fl, x0, eta0, lnG0, J0, rtol, j_scale, count, x1=None):
-    """:func:`trace_u` on a line piece, in ``x = t - t_R``: ``eta, ln G, J`` at the end of the characteristics from ``(t0, eta0)`` to the labels
-    ``t1`` (``x1`` given), or ``t - t_R, ln G, J`` where they reach the inner end ``eta = 0``
-    (``x1`` None), and which were traced (the rest are left to DOP853).
+    """:func:`trace_u` on a line piece, in ``x = t - t_R``: ``eta, ln G, J`` at the end of the
+    characteristics from ``(t0, eta0)`` to the labels ``t1`` (``x1`` given), or ``t - t_R, ln G,
+    J`` where they reach the inner end ``eta = 0`` (``x1`` None), and which were traced (the rest
+    are left to DOP853).
 
     Parameters
     ----------

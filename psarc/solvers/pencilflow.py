@@ -55,7 +55,18 @@ class PencilMap:
         self.th_lo = float(self.arcs(np.array([self.l_lo]))[0][3][0])
 
     def arcs(self, l):
-        """:func:`psarc.solvers.tracing.pencil_arcs` at ``l = t_hi - t`` [m]."""
+        """:func:`psarc.solvers.tracing.pencil_arcs` at ``l``.
+
+        Parameters
+        ----------
+        l : numpy.ndarray
+            ``t_hi - t``. [m]
+
+        Returns
+        -------
+        p, dp : tuple of 4
+            The arc parameters and their t-derivatives.
+        """
         return self.pencil_arcs(*(a + b * l for a, b in self.ab), self.c)
 
     def l_of_R(self, R):
@@ -84,7 +95,20 @@ class PencilMap:
         return np.where(same, far, c / far)
 
     def eta_of(self, tha, e):
-        """``eta`` of the points ``e`` on the arcs of angle ``tha`` at the inner end. [-]"""
+        """``eta`` of the points ``e`` on the arcs of inner-end angle ``tha``.
+
+        Parameters
+        ----------
+        tha : numpy.ndarray
+            ``theta_a`` of the arcs. [rad]
+        e : numpy.ndarray
+            The flow's coordinate. [-]
+
+        Returns
+        -------
+        numpy.ndarray
+            ``eta``. [-]
+        """
         return ((self.th_lo - tha) + e * (self.theta_w - self.th_lo)) / (self.theta_w - tha)
 
 
@@ -150,31 +174,22 @@ def pencil_flow(table, j, kernels, args, count):
     return None if fl is None else (fl, pm)
 
 
-def trace_pencil(flows, table, j, kernels, args, rate_args, rtol, j_scale, count):
+def trace_pencil(tracer, j, args, kernels):
     """Characteristics of pencil ``j`` traced up to labels ``t1`` (``args = (t0, t1, eta0,
     lnG0, J0)``) by the flow: ``eta, ln G, J`` at the end, and the indices of the
     characteristics not traced (left to DOP853).
 
     Parameters
     ----------
-    flows : dict
-        The flows built so far (:func:`pencil_flow`, by ``(j, "pencil")``; updated here).
-    table : ArcTable
-        The family's arcs.
+    tracer : Tracer
+        The :class:`psarc.solvers.tracing.Tracer` (its arcs, tolerance, stress scale, budget;
+        the flow kept in its ``_flows`` by ``(j, "pencil")``).
     j : int
         Piece index (a pencil).
-    kernels : tuple
-        :func:`psarc.solvers.tracing.pencil_arcs` and :func:`~psarc.solvers.tracing.rates`.
     args : tuple of numpy.ndarray
         ``(t0, t1, eta0, lnG0, J0)`` [m, m, -, -, Pa].
-    rate_args : tuple
-        ``(s, theta_w, k_ratio, gamma)`` of :func:`psarc.solvers.tracing.rates`.
-    rtol : float
-        The tracer's tolerance. [-]
-    j_scale : float
-        Its stress scale. [Pa]
-    count : callable
-        Called once per rate evaluation.
+    kernels : tuple
+        :func:`psarc.solvers.tracing.pencil_arcs` and :func:`~psarc.solvers.tracing.rates`.
 
     Returns
     -------
@@ -185,9 +200,10 @@ def trace_pencil(flows, table, j, kernels, args, rate_args, rtol, j_scale, count
     """
     t0, t1, eta0, lnG0, J0 = args
     y = np.full((3, t0.size), np.nan)
-    key = (j, "pencil")
+    flows, key = tracer.__dict__.setdefault("_flows", {}), (j, "pencil")
     if key not in flows:
-        flows[key] = pencil_flow(table, j, kernels, rate_args, count) if t0.size else None
+        flows[key] = (pencil_flow(tracer.table, j, kernels, tracer.args, tracer._count)
+                      if t0.size else None)
     if flows[key] is None:
         return y, np.arange(t0.size)
     fl, pm = flows[key]
@@ -196,8 +212,8 @@ def trace_pencil(flows, table, j, kernels, args, rate_args, rtol, j_scale, count
     e0 = ((tha0 - pm.th_lo) + eta0 * (pm.theta_w - tha0)) / (pm.theta_w - pm.th_lo)
     e0 = np.where(eta0 <= 1.0, np.minimum(e0, 1.0), e0)    # the wall's round-off
     with np.errstate(divide="ignore", invalid="ignore"):
-        end, lnG, J, ok = trace_u(fl, np.log(R0), e0, lnG0, J0, rtol, j_scale, count,
-                                  np.log(R1))
+        end, lnG, J, ok = trace_u(fl, np.log(R0), e0, lnG0, J0, tracer.rtol,
+                                  tracer.stress_scale, tracer._count, np.log(R1))
     eta1 = np.where(t1 == t0, eta0, pm.eta_of(tha1, end))
     ok &= (eta1 >= 0.0) & (eta1 <= 1.0 + 1e-12)
     y[0], y[1], y[2] = eta1, lnG, J

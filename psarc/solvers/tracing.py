@@ -31,10 +31,9 @@ MAX_EVALS = 6000
 #: ``delta |b/a|`` at the start of a characteristic on a pencil, traced in ``ln(t - t0 + delta)``:
 #: the ``eta`` it first sweeps across the arcs in (docs/theory-insert.md I-11). [-]
 GRADING = 0.3
-#: Line pieces by the flow of :mod:`psarc.solvers.lineflow` (False: by DOP853, the tests' reference)
-LINE_FLOW = True
-#: Pencils by the flow of :mod:`psarc.solvers.pencilflow` (False: by DOP853, the tests' reference)
-PENCIL_FLOW = True
+#: Line pieces and pencils by the flows of :mod:`psarc.solvers.lineflow` and
+#: :mod:`~psarc.solvers.pencilflow` (False: by DOP853, the tests' reference)
+LINE_FLOW = PENCIL_FLOW = True
 
 
 def _is_axis(piece) -> bool:
@@ -346,8 +345,7 @@ class Tracer:
         lnG0, J0 : numpy.ndarray
             ``ln G`` [-] and ``J`` [Pa] at ``t0``.
         flow : bool, optional
-            The flow of :mod:`psarc.solvers.lineflow` (:mod:`~psarc.solvers.pencilflow` on a
-            pencil) where it applies.
+            The flows (:mod:`psarc.solvers.lineflow`, ``pencilflow``) where they apply.
 
         Returns
         -------
@@ -361,8 +359,7 @@ class Tracer:
         if flow and (LINE_FLOW if line else PENCIL_FLOW):   # DOP853 in t where it fails
             args = (t0, t1, eta0, lnG0, J0)
             y, rest = self._flow(j, None, args) if line else trace_pencil(
-                self.__dict__.setdefault("_flows", {}), self.table, j, (pencil_arcs, rates), args, self.args,
-                self.rtol, self.stress_scale, self._count)
+                self, j, args, (pencil_arcs, rates))
             if rest.size:
                 y[:, rest] = self.up_in_t(j, *(a[rest] for a in args), flow=False)
             return tuple(y)
