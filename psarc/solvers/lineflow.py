@@ -26,12 +26,14 @@ reaches the zero analytically: :func:`flow` fits ``T`` and the inverse (:class:`
 piecewise polynomials), :func:`trace` takes each characteristic's end from them (or
 ``eta = 0`` at the inner end) and integrates in ``u`` on adaptive Chebyshev-Lobatto panels
 (17 points, halved, a characteristic's first panel at a quarter, where the last two Chebyshev
-coefficients of an integrand exceed a tenth of the tolerance), all panels of all
+coefficients of an integrand exceed the tolerance), all panels of all
 characteristics in one rate evaluation a round. Where the flow's assumptions fail
 (``r_b = 0``, more than one zero, a repelling zero or one within 0.02 of an end of the arcs, a
 characteristic leaving the arcs or not converged, non-finite values) the characteristics are
 flagged, and the tracer integrates them with DOP853 instead
-(:func:`merge`).
+(:func:`merge`). :func:`autonomous` and :func:`trace_u` are the flow's machinery for any label
+variable ``u`` (the pencil's, :mod:`psarc.solvers.pencilflow`, has its zero at the end of the
+arcs, ``eta = 1``).
 """
 from __future__ import annotations
 
