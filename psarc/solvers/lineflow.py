@@ -138,16 +138,17 @@ def _monomials(n):
     return mono
 
 
-def _branch(fl, sgn, lo, hi):
+def _branch(fl, sgn, lo, hi, start=32):
     """The :class:`Branch` of the side ``sgn`` (``eta`` in ``[lo, hi]``): pieces of degree
-    ``BRANCH_DEGREE``, halved until their last two Chebyshev coefficients are below 1e-14;
-    None if that needs pieces narrower than 2^-37 of the range."""
+    ``BRANCH_DEGREE`` from ``start`` equal ones, halved until their last two Chebyshev
+    coefficients are below 1e-14; None if that needs pieces narrower than 2^-32 of the
+    first ones."""
     v_ends = fl.coord(np.array([lo, hi]), sgn)
     v_lo, v_hi = float(np.min(v_ends)), float(np.max(v_ends))
     n = BRANCH_DEGREE + 1
     xk = np.cos((2 * np.arange(n) + 1) * np.pi / (2 * n))
     V = np.linalg.inv(_cheb.chebvander(xk, n - 1))
-    a = np.linspace(v_lo, v_hi, 33)
+    a = np.linspace(v_lo, v_hi, start + 1)
     a, b = a[:-1], a[1:]
     done = []   # (start, end, Chebyshev coefficients)
     for _ in range(32):
@@ -418,7 +419,8 @@ def autonomous(G, d, integrands, end_zero=False, t_R=0.0, side=1.0):
     sides = (((1.0, zero, 1.0),) * (zero < 1.0) + ((-1.0, 0.0, zero),) if zero is not None
              else ((1.0, 0.0, 1.0),))
     for sg, lo, hi in sides:
-        fl.branches[sg] = _branch(fl, sg, lo, hi)
+        # (a pencil's, to its zero at the end, needs about 120 pieces: from 128)
+        fl.branches[sg] = _branch(fl, sg, lo, hi, 128 if end_zero else 32)
         if fl.branches[sg] is None:
             return None
     return fl
