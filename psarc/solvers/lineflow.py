@@ -63,6 +63,8 @@ FIT_DEGREES = (32, 64, 128, 256)
 BRANCH_DEGREE = 8
 #: Radius of the circle about a zero of ``F`` on which its Taylor series is taken. [-]
 RING = 0.02
+#: Points of the table of the coordinate that starts the inversion. [-]
+START_TABLE = 1025
 
 
 @functools.lru_cache(maxsize=4)
@@ -270,7 +272,7 @@ def _invert(fl, v, sgn, lo, hi):
                 return np.log(np.abs(dz)) + fl.slope * H - lv, 1.0 / dz + fl.slope * fit
     # the start: interpolated in a table of the coordinate (monotone in eta; one per side)
     if (lo, hi) not in fl.tables:
-        grid = lo + (hi - lo) * 0.5 * (1.0 - np.cos(np.linspace(0.0, np.pi, 257)[1:-1]))
+        grid = lo + (hi - lo) * 0.5 * (1.0 - np.cos(np.linspace(0.0, np.pi, START_TABLE)[1:-1]))
         with np.errstate(divide="ignore", invalid="ignore"):
             fl.tables[(lo, hi)] = grid, fl.coord(grid, sgn)
     grid, key = fl.tables[(lo, hi)]
