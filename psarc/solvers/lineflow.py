@@ -546,6 +546,7 @@ def _quadrature(fl, idx, u0, v0, span, sgn, rtol, j_scale, count, ok):
     L, Jend = np.zeros(n), np.zeros(n)
     x, C, w, T = panel_rule(PANEL_POINTS)
     rows = []   # (characteristic, panel start, dL, b)
+    idx = idx[span[idx] > 0.0]     # (no time travelled: L = 0, J_end = 0)
     ch, a, b = idx, np.zeros(idx.size), span[idx]
     for _ in range(MAX_ROUNDS):
         if ch.size == 0:
