@@ -26,18 +26,20 @@ reaches the zero analytically: :func:`flow` fits ``T`` and the inverse (:class:`
 piecewise polynomials), :func:`trace` takes each characteristic's end from them (or
 ``eta = 0`` at the inner end) and integrates in ``u`` on adaptive Chebyshev-Lobatto panels
 (17 points, halved, a characteristic's first panel at a quarter, where the last two Chebyshev
-coefficients of an integrand exceed a tenth of the tolerance), all panels of all
+coefficients of an integrand exceed the tolerance), all panels of all
 characteristics in one rate evaluation a round. Where the flow's assumptions fail
 (``r_b = 0``, more than one zero, a repelling zero or one within 0.02 of an end of the arcs, a
 characteristic leaving the arcs or not converged, non-finite values) the characteristics are
 flagged, and the tracer integrates them with DOP853 instead
-(:func:`merge`).
+(:func:`merge`). :func:`autonomous` and :func:`trace_u` are the flow's machinery for any label
+variable ``u`` (the pencil's, :mod:`psarc.solvers.pencilflow`, has its zero at the end of the
+arcs, ``eta = 1``).
 """
 from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.polynomial import Chebyshev
@@ -48,7 +50,7 @@ from scipy.optimize import brentq
 PANEL_POINTS = 17
 #: Tolerance of a panel's error estimate (its last two Chebyshev coefficients), relative to the
 #: tracer's. [-]
-SAFETY = 0.1
+SAFETY = 1.0
 #: Where a characteristic's first panel is split (the rest are halved), a fraction of it. [-]
 FIRST_SPLIT = 0.25
 #: Rounds of panel halving before a characteristic is handed to DOP853. [-]
@@ -61,6 +63,8 @@ FIT_DEGREES = (32, 64, 128, 256)
 BRANCH_DEGREE = 8
 #: Radius of the circle about a zero of ``F`` on which its Taylor series is taken. [-]
 RING = 0.02
+#: Points of the table of the coordinate that starts the inversion. [-]
+START_TABLE = 1025
 
 
 @functools.lru_cache(maxsize=4)
@@ -136,19 +140,20 @@ def _monomials(n):
     return mono
 
 
-def _branch(fl, sgn, lo, hi):
+def _branch(fl, sgn, lo, hi, start=32):
     """The :class:`Branch` of the side ``sgn`` (``eta`` in ``[lo, hi]``): pieces of degree
-    ``BRANCH_DEGREE``, halved until their last two Chebyshev coefficients are below 1e-14;
-    None if that needs pieces narrower than 2^-24 of the range."""
+    ``BRANCH_DEGREE`` from ``start`` equal ones, halved until their last two Chebyshev
+    coefficients are below 1e-14; None if that needs pieces narrower than 2^-32 of the
+    first ones."""
     v_ends = fl.coord(np.array([lo, hi]), sgn)
     v_lo, v_hi = float(np.min(v_ends)), float(np.max(v_ends))
     n = BRANCH_DEGREE + 1
     xk = np.cos((2 * np.arange(n) + 1) * np.pi / (2 * n))
     V = np.linalg.inv(_cheb.chebvander(xk, n - 1))
-    a = np.linspace(v_lo, v_hi, 33)
+    a = np.linspace(v_lo, v_hi, start + 1)
     a, b = a[:-1], a[1:]
     done = []   # (start, end, Chebyshev coefficients)
-    for _ in range(20):
+    for _ in range(32):
         v = 0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * xk
         e = _invert(fl, v.ravel(), sgn, lo, hi)
         if e is None:
@@ -170,16 +175,15 @@ def _branch(fl, sgn, lo, hi):
 
 @dataclass
 class Flow:
-    """The time function of a line piece traced in direction ``d`` (``u`` increasing if
-    ``d = 1``; ``G = d F``, ``tau = d u``).
+    """The time function of a flow traced in direction ``d`` of its label variable ``u``
+    (``u = ln|t - t_R|`` on a line piece, increasing if ``d = 1``; ``G = d F``, ``tau = d u``).
 
-    Attributes: ``t_R`` [m]; ``side`` the sign of ``t - t_R`` on the piece; ``zero`` the
+    Attributes: ``t_R`` [m]; ``side`` the sign of ``t - t_R`` on a line piece; ``zero`` the
     attracting zero of ``G`` (None: ``G`` of one sign, the characteristics reach the end
     ``sink`` of the arcs), ``slope = G'(zero)``; ``fit`` the Chebyshev series of ``1/G`` (or
     of ``h``) in ``eta``, ``H`` its integral from 0; ``branches`` the :class:`Branch` of each
-    side (``-1``, ``1``; one, ``1``, without a zero); ``line`` the piece's
-    ``((z_a + z_b t_R, z_b), (r_a, r_b), c)`` (``z_c`` in ``t - t_R``), ``line_rates`` as given
-    to :func:`flow`.
+    side (``-1``, ``1``; one, ``1``, without a zero; one, ``-1``, with the zero at ``eta = 1``);
+    ``integrands`` ``(u, eta) -> (p, q)`` (:func:`autonomous`).
     """
     t_R: float
     side: float
@@ -190,8 +194,8 @@ class Flow:
     fit: Chebyshev
     H: Chebyshev
     branches: dict
-    line: tuple
-    line_rates: object
+    integrands: object
+    tables: dict = field(default_factory=dict)
 
     def coord(self, eta, sgn):
         """The coordinate ``v`` of :class:`Branch` at ``eta``.
@@ -250,22 +254,28 @@ def _fit(f, lo, hi, degrees, scale=0.0):
 def _invert(fl, v, sgn, lo, hi):
     """``eta`` in ``[lo, hi]`` with ``coord(eta) = v`` (monotone): Newton-Raphson kept in the
     bracket (bisection where a step leaves it)."""
+    # H and the fit in one Clenshaw recurrence (their domain [0, 1])
+    both = np.zeros((fl.H.coef.size, 2))
+    both[:, 0], both[:fl.fit.coef.size, 1] = fl.H.coef, fl.fit.coef
     if fl.zero is None:
         def f(e):
-            return fl.H(e) - v, fl.fit(e)
+            H, fit = _cheb.chebval(2.0 * e - 1.0, both)
+            return H - v, fit
     else:
         with np.errstate(divide="ignore"):
             lv = np.log(v)
 
         def f(e):
             dz = e - fl.zero
+            H, fit = _cheb.chebval(2.0 * e - 1.0, both)
             with np.errstate(divide="ignore", invalid="ignore"):
-                return (np.log(np.abs(dz)) + fl.slope * fl.H(e) - lv,
-                        1.0 / dz + fl.slope * fl.fit(e))
-    # the start: interpolated in a table of the coordinate (monotone in eta)
-    grid = lo + (hi - lo) * 0.5 * (1.0 - np.cos(np.linspace(0.0, np.pi, 257)[1:-1]))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        key = fl.coord(grid, sgn)
+                return np.log(np.abs(dz)) + fl.slope * H - lv, 1.0 / dz + fl.slope * fit
+    # the start: interpolated in a table of the coordinate (monotone in eta; one per side)
+    if (lo, hi) not in fl.tables:
+        grid = lo + (hi - lo) * 0.5 * (1.0 - np.cos(np.linspace(0.0, np.pi, START_TABLE)[1:-1]))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            fl.tables[(lo, hi)] = grid, fl.coord(grid, sgn)
+    grid, key = fl.tables[(lo, hi)]
     rise = 1.0 if key[-1] > key[0] else -1.0
     e = np.interp(rise * v, rise * key, grid)
     a, b = np.full(v.shape, lo), np.full(v.shape, hi)
@@ -275,7 +285,8 @@ def _invert(fl, v, sgn, lo, hi):
         a, b = np.where(val < 0.0, e, a), np.where(val > 0.0, e, b)
         with np.errstate(divide="ignore", invalid="ignore"):
             step = e - val / (rise * der)
-        if np.all(np.abs(step - e) <= 1e-15):
+        # converged: a step within 1e-15, or within the round-off of the coordinate's log
+        if np.all(np.abs(step - e) <= 1e-15 * (1.0 + 1.0 / np.abs(der))):
             return step
         e = np.where((step >= a) & (step <= b), step, 0.5 * (a + b))
     return None
@@ -310,32 +321,75 @@ def flow(line, line_rates, d, count):
         return None
     t_R = -ra / rb
     base = ((za + zb * t_R, zb), (ra, rb), c)
+    side = 1.0 if rb > 0.0 else -1.0
 
     def G(eta):   # d F(eta), at t - t_R = 1 (any label: F is autonomous)
         count()
         return d * line_rates(za, rb, eta, c)[0]
 
+    def integrands(u, eta):   # p, q at u = ln|t - t_R| (per unit time d u)
+        xs = side * np.exp(u)
+        _, P, Q = line_rates(base[0][0] + zb * xs, rb * xs, np.minimum(np.maximum(eta, 1e-12),
+                                                                         1.0), c)
+        dx = d * xs
+        return dx * P, dx * Q
+    return autonomous(G, d, integrands, t_R=t_R, side=side)
+
+
+def autonomous(G, d, integrands, end_zero=False, t_R=0.0, side=1.0):
+    """The time function of an autonomous flow ``d eta / dtau = G(eta)`` on [0, 1] (one
+    attracting zero at most, not within 0.02 of an end; or, ``end_zero``, one at ``eta = 1``,
+    where the arcs end, and ``G > 0`` below it), or None where it does not apply.
+
+    Parameters
+    ----------
+    G : callable
+        The speed at an array of ``eta`` (real, or complex about the zero: analytic). [-]
+    d : {1.0, -1.0}
+        The direction of travel, ``tau = d u`` in the label variable ``u``. [-]
+    integrands : callable
+        ``(u, eta) -> (p, q)``: ``P dt/dtau`` [-] and ``Q dt/dtau`` [Pa] at the label variable
+        ``u`` and ``eta``.
+    end_zero : bool, optional
+        The zero is at ``eta = 1`` (``G(1) = 0`` to round-off).
+    t_R : float, optional
+        The label about which a line piece's arcs are similar. [m]
+    side : float, optional
+        The sign of ``t - t_R`` on a line piece. [-]
+
+    Returns
+    -------
+    Flow or None
+        Its fits converged to round-off.
+    """
     e = np.linspace(0.0, 1.0, SAMPLES)
     g = G(np.maximum(e, 1e-12))
     if not np.all(np.isfinite(g)) or not np.any(g):
         return None
-    nz = np.nonzero(g)[0]     # a zero exactly on a sample is bracketed by its neighbours
-    if nz[0] != 0 or nz[-1] != e.size - 1:
-        return None   # a zero at an end of the arcs
-    sgn = np.sign(g[nz])
-    change = np.nonzero(sgn[1:] != sgn[:-1])[0]
+    if end_zero:
+        if not (np.all(g[:-1] > 0.0) and abs(g[-1]) <= 1e-10 * np.max(g)):
+            return None
+        change, sgn = np.zeros(1, int), np.ones(1)
+    else:
+        nz = np.nonzero(g)[0]     # a zero exactly on a sample is bracketed by its neighbours
+        if nz[0] != 0 or nz[-1] != e.size - 1:
+            return None   # a zero at an end of the arcs
+        sgn = np.sign(g[nz])
+        change = np.nonzero(sgn[1:] != sgn[:-1])[0]
     if change.size > 1:
         return None   # more than one zero
     zero, slope = None, 0.0
     if change.size:
         if sgn[0] < 0:
             return None   # G < 0 left of the zero, > 0 right: repelling
-        lo, hi = e[nz[change[0]]], e[nz[change[0] + 1]]
-        zero = brentq(lambda x: float(G(np.array([x]))[0]), lo, hi, xtol=1e-16, rtol=1e-15)
-        if not 0.02 < zero < 0.98:
-            return None
-        count()
-        slope = float(np.imag(d * line_rates(za, rb, np.array([zero + 1e-20j]), c)[0])[0]) / 1e-20
+        if end_zero:
+            zero = 1.0
+        else:
+            lo, hi = e[nz[change[0]]], e[nz[change[0] + 1]]
+            zero = brentq(lambda x: float(G(np.array([x]))[0]), lo, hi, xtol=1e-16, rtol=1e-15)
+            if not 0.02 < zero < 0.98:
+                return None
+        slope = float(np.imag(G(np.array([zero + 1e-20j])))[0]) / 1e-20
         if not slope < 0.0:
             return None
 
@@ -344,8 +398,7 @@ def flow(line, line_rates, d, count):
         # no cancellation
         m = 32
         ring = RING * np.exp(2j * np.pi * np.arange(m) / m)
-        count()
-        a = np.fft.fft(d * line_rates(za, rb, zero + ring, c)[0]) / m / RING ** np.arange(m)
+        a = np.fft.fft(G(zero + ring)) / m / RING ** np.arange(m)
         a = np.real(a[:m // 2])
 
         def h(x):   # 1/G - 1/(G'(x - z))
@@ -363,21 +416,23 @@ def flow(line, line_rates, d, count):
         fit = _fit(lambda x: 1.0 / G(x), 0.0, 1.0, FIT_DEGREES)
     if fit is None:
         return None
-    fl = Flow(t_R, 1.0 if rb > 0.0 else -1.0, d, zero, slope,
-              zero if zero is not None else (1.0 if sgn[0] > 0 else 0.0), fit,
-              fit.integ(lbnd=0.0), {}, base, line_rates)
-    sides = ((1.0, zero, 1.0), (-1.0, 0.0, zero)) if zero is not None else ((1.0, 0.0, 1.0),)
+    fl = Flow(t_R, side, d, zero, slope, zero if zero is not None else
+              (1.0 if sgn[0] > 0 else 0.0), fit, fit.integ(lbnd=0.0), {}, integrands)
+    sides = (((1.0, zero, 1.0),) * (zero < 1.0) + ((-1.0, 0.0, zero),) if zero is not None
+             else ((1.0, 0.0, 1.0),))
     for sg, lo, hi in sides:
-        fl.branches[sg] = _branch(fl, sg, lo, hi)
+        # (a pencil's, to its zero at the end, needs about 120 pieces: from 128)
+        fl.branches[sg] = _branch(fl, sg, lo, hi, 128 if end_zero else 32)
         if fl.branches[sg] is None:
             return None
     return fl
 
 
 def trace(fl, x0, eta0, lnG0, J0, rtol, j_scale, count, x1=None):
-    """``eta, ln G, J`` at the end of the characteristics from ``(t0, eta0)`` to the labels
-    ``t1`` (``x1`` given), or ``t - t_R, ln G, J`` where they reach the inner end ``eta = 0``
-    (``x1`` None), and which were traced (the rest are left to DOP853).
+    """:func:`trace_u` on a line piece, in ``x = t - t_R``: ``eta, ln G, J`` at the end of the
+    characteristics from ``(t0, eta0)`` to the labels ``t1`` (``x1`` given), or ``t - t_R, ln G,
+    J`` where they reach the inner end ``eta = 0`` (``x1`` None), and which were traced (the rest
+    are left to DOP853).
 
     Parameters
     ----------
@@ -403,19 +458,54 @@ def trace(fl, x0, eta0, lnG0, J0, rtol, j_scale, count, x1=None):
     ok : numpy.ndarray of bool
         Traced here.
     """
-    n = eta0.size
-    sgn = np.ones(n) if fl.zero is None else np.where(eta0 < fl.zero, -1.0, 1.0)
     with np.errstate(divide="ignore", invalid="ignore"):
-        u0 = np.log(np.abs(x0))
-        ok = (np.sign(x0) == fl.side) & np.isfinite(u0) & (eta0 >= 0.0) & (eta0 <= 1.0)
+        u0, u1 = (None if x is None else np.where(np.sign(x) == fl.side, np.log(np.abs(x)),
+                                                  np.nan) for x in (x0, x1))
+    end, lnG, J, ok = trace_u(fl, u0, eta0, lnG0, J0, rtol, j_scale, count, u1)
+    return (end if x1 is not None else fl.side * np.exp(end)), lnG, J, ok
+
+
+def trace_u(fl, u0, eta0, lnG0, J0, rtol, j_scale, count, u1=None):
+    """``eta, ln G, J`` at the end of the characteristics from ``(u0, eta0)`` to the label
+    variable ``u1`` (given), or ``u, ln G, J`` where they reach the inner end ``eta = 0``
+    (``u1`` None), and which were traced (the rest are left to DOP853).
+
+    Parameters
+    ----------
+    fl : Flow
+        From :func:`autonomous`.
+    u0 : numpy.ndarray
+        The label variable at the start (NaN: not traced). [-]
+    eta0, lnG0, J0 : numpy.ndarray
+        Start values: [-], [-], [Pa].
+    rtol : float
+        Tolerance of ``ln G`` (absolute) and of ``J`` (relative to ``j_scale + |J|``). [-]
+    j_scale : float
+        The stress scale of the tolerance on ``J``. [Pa]
+    count : callable
+        Called once per rate evaluation.
+    u1 : numpy.ndarray, optional
+        The label variable at the end. [-]
+
+    Returns
+    -------
+    end, lnG, J : numpy.ndarray
+        ``eta`` [-] at ``u1``, or ``u`` [-] at ``eta = 0``; ``ln G`` [-], ``J`` [Pa].
+    ok : numpy.ndarray of bool
+        Traced here.
+    """
+    n = eta0.size
+    sgn = (np.where(eta0 < fl.zero, -1.0, 1.0) if len(fl.branches) == 2
+           else np.full(n, next(iter(fl.branches))))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ok = np.isfinite(u0) & (eta0 >= 0.0) & (eta0 <= 1.0)
         v0 = fl.coord(np.clip(eta0, 0.0, 1.0), sgn)
-        if x1 is None:    # to the inner end: G < 0 on the arcs
+        if u1 is None:    # to the inner end: G < 0 on the arcs
             if fl.zero is not None or fl.sink != 0.0:
                 ok[:] = False
             span = -v0
         else:
-            ok &= np.sign(x1) == fl.side
-            span = fl.d * (np.log(np.abs(x1)) - u0)
+            span = fl.d * (u1 - u0)
             if fl.zero is None:   # not beyond the end of the arcs
                 b = fl.branches[1.0]
                 v1 = v0 + span
@@ -427,19 +517,19 @@ def trace(fl, x0, eta0, lnG0, J0, rtol, j_scale, count, x1=None):
     lnG = np.where(ok, lnG0 + L, np.nan)
     with np.errstate(over="ignore", invalid="ignore"):
         J = np.where(ok, J0 * np.exp(-L) + Jend, np.nan)
-        if x1 is not None:
+        if u1 is not None:
             end = _eta(fl, fl.advance(v0, span), sgn)
             end = np.where(span == 0.0, eta0, end)
         else:
-            end = fl.side * np.exp(u0 + fl.d * span)
+            end = u0 + fl.d * span
     ok &= np.isfinite(lnG) & np.isfinite(J) & np.isfinite(end)
     return end, lnG, J, ok
 
 
 def _eta(fl, v, sgn):
     """``eta`` at the coordinates ``v`` (rows of ``sgn``'s sides). [-]"""
-    if fl.zero is None:
-        b = fl.branches[1.0]
+    if len(fl.branches) == 1:
+        b = next(iter(fl.branches.values()))
         return b.eta(np.clip(v, b.lo, b.hi))
     out = np.empty(v.shape)
     for sg, b in fl.branches.items():
@@ -455,8 +545,8 @@ def _quadrature(fl, idx, u0, v0, span, sgn, rtol, j_scale, count, ok):
     n = u0.size
     L, Jend = np.zeros(n), np.zeros(n)
     x, C, w, T = panel_rule(PANEL_POINTS)
-    (za, zb), (_, rb), c = fl.line
     rows = []   # (characteristic, panel start, dL, b)
+    idx = idx[span[idx] > 0.0]     # (no time travelled: L = 0, J_end = 0)
     ch, a, b = idx, np.zeros(idx.size), span[idx]
     for _ in range(MAX_ROUNDS):
         if ch.size == 0:
@@ -466,11 +556,7 @@ def _quadrature(fl, idx, u0, v0, span, sgn, rtol, j_scale, count, ok):
         s = (a + hw)[:, None] + hw[:, None] * x[None, :]     # time from the start
         sg = sgn[ch, None] * np.ones(x.size)
         eta = _eta(fl, fl.advance(v0[ch, None], s), sg)
-        xs = fl.side * np.exp(u0[ch, None] + fl.d * s)
-        _, P, Q = fl.line_rates(za + zb * xs, rb * xs, np.minimum(np.maximum(eta, 1e-12), 1.0),
-                                c)
-        dx = fl.d * xs
-        p, q = dx * P, dx * Q
+        p, q = fl.integrands(u0[ch, None] + fl.d * s, eta)
         Lloc = (p @ C.T) * hw[:, None]
         dL = Lloc[:, -1]
         with np.errstate(over="ignore", invalid="ignore"):
