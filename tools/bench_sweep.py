@@ -386,7 +386,10 @@ def section(res: dict, args) -> str:
         "tables' columns, each table one block filled in place (the page faults above count "
         "the fresh memory mapped for them). The annular cases (insert3d, rathole3d) trace their "
         "characteristics "
-        "(psarc/solvers/tracing.py: DOP853 with a step size of each characteristic's own) "
+        "(psarc/solvers/tracing.py: on a line piece and on the insert's pencil one autonomous "
+        "flow, `psarc.solvers.lineflow` and `psarc.solvers.pencilflow`, whose time function is "
+        "fitted once and whose ln G and J are quadratures on adaptive panels, all "
+        "characteristics in one rate evaluation a round; DOP853 where the flow does not apply) "
         "from every node of the regions' interpolants (wall, inner end, the field's tensor "
         "grid): " + "; ".join(
             f"{case} {100 * p['trace'] / p['total']:.0f} % of its whole Result in the tracing "
