@@ -186,3 +186,21 @@ def test_split_test_needs_no_svd_on_the_default_systems(monkeypatch):
             systems.append(g * np.eye(m) - M)
     monkeypatch.setattr(np.linalg, "cond", no_svd)
     assert all(spectral.split_is_conditioned(s) for s in systems)
+
+
+def test_barycentric_is_exact_for_polynomials_and_at_nodes():
+    """The barycentric interpolant on 12 Lobatto points reproduces a degree-11 polynomial to
+    round-off between the nodes, returns the node values exactly at the nodes (mixed with other
+    points in one call), and several value rows at once equal the rows one by one to round-off."""
+    x, w = chebyshev.second_kind(12, 0.5, 2.0)
+    poly = np.polynomial.Polynomial(np.linspace(1.0, -1.0, 12))
+    between = np.linspace(0.5, 2.0, 37)
+    assert np.max(np.abs(chebyshev.barycentric(poly(x), x, w, between) - poly(between))) < 1e-12
+    mixed = np.concatenate([between[1:4], x[[0, 5, 11]]])
+    got = chebyshev.barycentric(poly(x), x, w, mixed)
+    assert np.array_equal(got[3:], poly(x)[[0, 5, 11]])
+    rows = np.vstack([poly(x), np.sin(x)])
+    both = chebyshev.barycentric(rows, x, w, mixed)
+    one = chebyshev.barycentric(np.sin(x), x, w, mixed)
+    assert np.max(np.abs(both[1] - one)) < 1e-15
+    assert np.array_equal(both[1, 3:], one[3:])

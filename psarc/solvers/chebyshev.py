@@ -184,13 +184,16 @@ def barycentric(values, x, w, x_out):
         ``values.shape[:-1] + (len(x_out),)``.
     """
     x_out = np.atleast_1d(np.asarray(x_out, dtype=float))
-    diff = x_out[:, None] - x[None, :]
+    diff = np.subtract.outer(x_out, x)
     exact = np.abs(diff) <= 1e-15
-    diff[exact] = 1.0
-    c = w[None, :] / diff
+    hit = bool(exact.any())
+    if hit:
+        diff[exact] = 1.0
+    c = np.divide(w, diff, out=diff)   # the weights over the distances, in place
     out = (values @ c.T) / c.sum(axis=1)
-    for i, j in zip(*np.nonzero(exact), strict=True):
-        out[..., i] = values[..., j]
+    if hit:
+        for i, j in zip(*np.nonzero(exact), strict=True):
+            out[..., i] = values[..., j]
     return out
 
 
