@@ -259,9 +259,15 @@ def insert_forces_accurate(scene, inner_regions) -> dict:
             xq = 0.5 * (b - a) * xg[None, :] + 0.5 * (a + b)
             tq = reg.label(xq.ravel())
             dt_dx = np.ones_like(tq) if reg.t_sing is None else tq - reg.t_sing
-            contacts = _contacts(scene, tq)
-            wgt = (0.5 * (b - a) * wg[None, :]).ravel() * dt_dx * dl_dt * contacts["z_m"]
-            quadrature.append((i, xq, contacts, wgt, reg.label(cuts[:-1][sub])))
+            wgt = (0.5 * (b - a) * wg[None, :]).ravel() * dt_dx * dl_dt
+            quadrature.append([i, xq, tq, wgt, reg.label(cuts[:-1][sub])])
+    # the contact points of all the quadrature points in one evaluation (element-wise: the
+    # same values as one set at a time), then each set's own
+    every = _contacts(scene, np.concatenate([q[2] for q in quadrature]))
+    start = np.cumsum([0] + [q[2].size for q in quadrature])
+    for q, lo, hi in zip(quadrature, start[:-1], start[1:], strict=True):
+        q[2] = {k: v if k == "a_i" else v[lo:hi] for k, v in every.items()}
+        q[3] = q[3] * q[2]["z_m"]
     results = []
     for level in (1, 2):   # 1: the coarse interpolants, 2: the fine ones
         lows, fv, fh = [], [], 0.0

@@ -107,3 +107,23 @@ def test_workbook_inputs_with_insert_friction_27_deg_solve(method):
                       **SPREADSHEET_GRID["insert3d"])
     assert np.isfinite(res.meta["insert_vertical_force_N"])
     assert res.meta["insert_vertical_force_N"] > 0.0
+
+
+@pytest.mark.parametrize("state", STATES)
+def test_contact_points_of_many_label_sets_at_once_equal_each_set_alone(state):
+    """The force quadrature evaluates the contact points of all its sets in one call: on the
+    insert's pieces (a line and a pencil) the values are element-wise, so those of each set
+    alone, bit for bit (sets of two to many labels, one with a shared piece end)."""
+    from psarc.loads import _contacts
+    scene = build_scene("insert3d", state=state)
+    pieces = [p for p in scene.family.pieces if p.name in ("apex zone", "insert")]
+    rng = np.random.default_rng(7)
+    sets = [rng.uniform(p.t_lo, p.t_hi, n) for p in pieces for n in (3, 28, 96)]
+    sets.append(np.array([pieces[0].t_lo, 0.5 * (pieces[1].t_lo + pieces[1].t_hi)]))
+    every = _contacts(scene, np.concatenate(sets))
+    start = 0
+    for labels in sets:
+        alone = _contacts(scene, labels)
+        for key in ("l_m", "z_m", "x_m", "psi_rad"):
+            assert np.array_equal(every[key][start:start + labels.size], alone[key])
+        start += labels.size
