@@ -26,7 +26,7 @@ LAYERS = (
                      "psarc.annular", "psarc.annular_arcs",
                      "psarc.similarity", "psarc.reduction",
                      "psarc.solvers", "psarc.solvers.chebyshev", "psarc.solvers.dop853",
-                     "psarc.solvers.march",
+                     "psarc.solvers.march", "psarc.solvers.piecewise",
                      "psarc.solvers.newton",
                      "psarc.classical*", "psarc._deprecated")),
     ("model", ("psarc.grid", "psarc.scene", "psarc.solvers.spectral", "psarc.solvers.tracing",
@@ -267,7 +267,7 @@ FULLY_DOCUMENTED = ("psarc.solvers.march", "psarc.solvers.spectral", "psarc.solv
                     "psarc.solvers.projected", "psarc.annular", "psarc.annular_arcs",
                     "psarc.rathole", "psarc.solvers.characteristics", "psarc.solvers.tracing",
                     "psarc.solvers.lineflow", "psarc.solvers.pencilflow",
-                    "psarc.sweep")
+                    "psarc.solvers.piecewise", "psarc.sweep")
 
 
 def _overrides_builtin(qualname, fn):

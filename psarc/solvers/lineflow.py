@@ -22,12 +22,12 @@ are quadratures of known functions,
 (:func:`psarc.solvers.tracing.rates`). Along a characteristic ``eta`` is a function of the
 coordinate ``v = T(eta)``, which advances by the time travelled, or, towards a zero,
 ``v = |eta - z| exp(F'(z) H(eta))``, which the time multiplies by ``exp(F'(z) du)`` and which
-reaches the zero analytically: :func:`flow` fits ``T`` and the inverse (:class:`Branch`,
-piecewise polynomials), :func:`trace` takes each characteristic's end from them (or
-``eta = 0`` at the inner end) and integrates in ``u`` on adaptive Chebyshev-Lobatto panels
-(17 points, halved, a characteristic's first panel at a quarter, where the last two Chebyshev
-coefficients of an integrand exceed the tolerance), all panels of all
-characteristics in one rate evaluation a round. Where the flow's assumptions fail
+reaches the zero analytically: :func:`flow` fits ``T`` and the inverse
+(:class:`~psarc.solvers.piecewise.Branch`, piecewise polynomials), :func:`trace` takes each
+characteristic's end from them (or ``eta = 0`` at the inner end) and integrates in ``u`` on
+adaptive Chebyshev-Lobatto panels (17 points, halved, a characteristic's first panel at a
+quarter, where the last two Chebyshev coefficients of an integrand exceed the tolerance), all
+panels of all characteristics in one rate evaluation a round. Where the flow's assumptions fail
 (``r_b = 0``, more than one zero, a repelling zero or one within 0.02 of an end of the arcs, a
 characteristic leaving the arcs or not converged, non-finite values) the characteristics are
 flagged, and the tracer integrates them with DOP853 instead
@@ -46,6 +46,8 @@ from numpy.polynomial import Chebyshev
 from numpy.polynomial import chebyshev as _cheb
 from scipy.optimize import brentq
 
+from .piecewise import branch, time_pieces
+
 #: Chebyshev-Lobatto points of a panel. [-]
 PANEL_POINTS = 17
 #: Tolerance of a panel's error estimate (its last two Chebyshev coefficients), relative to the
@@ -59,12 +61,8 @@ MAX_ROUNDS = 30
 SAMPLES = 129
 #: Degrees of the Chebyshev fits of ``1/F`` (or ``h``) tried, lowest first. [-]
 FIT_DEGREES = (32, 64, 128, 256)
-#: Degree of the pieces of :class:`Branch`. [-]
-BRANCH_DEGREE = 8
 #: Radius of the circle about a zero of ``F`` on which its Taylor series is taken. [-]
 RING = 0.02
-#: Points of the table of the coordinate that starts the inversion. [-]
-START_TABLE = 1025
 
 
 @functools.lru_cache(maxsize=4)
@@ -92,88 +90,6 @@ def panel_rule(n: int = PANEL_POINTS):
 
 
 @dataclass
-class Branch:
-    """``eta`` as piecewise polynomials (the pieces ``[edges[k], edges[k + 1]]``, the monomial
-    coefficients ``coef[k]`` of piece ``k`` in its variable on [-1, 1], highest first) of the
-    coordinate ``v`` of a characteristic on one side of the zero: ``v = T(eta)`` (no zero; it
-    advances by the time travelled) or ``v = |eta - z| exp(F'(z) H(eta))`` (multiplied by
-    ``exp(F'(z) time)``)."""
-    coef: np.ndarray
-    edges: np.ndarray
-
-    def __post_init__(self):
-        self.cols = [np.ascontiguousarray(c) for c in self.coef.T]
-        self.lo, self.hi = float(self.edges[0]), float(self.edges[-1])
-        self.scale = 2.0 / np.diff(self.edges)
-
-    def eta(self, v):
-        """``eta`` at the coordinates ``v`` (Horner's rule on each point's piece).
-
-        Parameters
-        ----------
-        v : numpy.ndarray
-            Coordinates in ``[lo, hi]``. [-]
-
-        Returns
-        -------
-        numpy.ndarray
-            ``eta``. [-]
-        """
-        k = np.clip(np.searchsorted(self.edges, v, side="right") - 1, 0, self.coef.shape[0] - 1)
-        y = v - self.edges[k]
-        y *= self.scale[k]
-        y -= 1.0    # the local variable in [-1, 1]
-        cols = self.cols
-        out = cols[0][k]
-        for col in cols[1:]:
-            out *= y
-            out += col[k]
-        return out
-
-
-@functools.lru_cache(maxsize=4)
-def _monomials(n):
-    """Row ``k``: the monomial coefficients of the Chebyshev polynomial ``T_k`` (``n`` rows)."""
-    mono = np.zeros((n, n))
-    for row in range(n):
-        mono[row, :row + 1] = _cheb.cheb2poly(np.eye(n)[row])[:row + 1]
-    return mono
-
-
-def _branch(fl, sgn, lo, hi, start=32):
-    """The :class:`Branch` of the side ``sgn`` (``eta`` in ``[lo, hi]``): pieces of degree
-    ``BRANCH_DEGREE`` from ``start`` equal ones, halved until their last two Chebyshev
-    coefficients are below 1e-14; None if that needs pieces narrower than 2^-32 of the
-    first ones."""
-    v_ends = fl.coord(np.array([lo, hi]), sgn)
-    v_lo, v_hi = float(np.min(v_ends)), float(np.max(v_ends))
-    n = BRANCH_DEGREE + 1
-    xk = np.cos((2 * np.arange(n) + 1) * np.pi / (2 * n))
-    V = np.linalg.inv(_cheb.chebvander(xk, n - 1))
-    a = np.linspace(v_lo, v_hi, start + 1)
-    a, b = a[:-1], a[1:]
-    done = []   # (start, end, Chebyshev coefficients)
-    for _ in range(32):
-        v = 0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * xk
-        e = _invert(fl, v.ravel(), sgn, lo, hi)
-        if e is None:
-            return None
-        coef = e.reshape(a.size, n) @ V.T
-        good = np.all(np.isfinite(coef), axis=1) & (np.max(np.abs(coef[:, -2:]), axis=1) <= 1e-14)
-        done += list(zip(a[good], b[good], coef[good], strict=True))
-        if good.all():
-            done.sort(key=lambda piece: piece[0])
-            edges = np.array([piece[0] for piece in done] + [done[-1][1]])
-            # monomials, highest first, for Horner's rule (degree 8: at most 2^7 times the
-            # Chebyshev coefficients)
-            mono = np.stack([piece[2] for piece in done]) @ _monomials(n)
-            return Branch(mono[:, ::-1], edges)
-        m = 0.5 * (a + b)
-        a, b = np.concatenate([a[~good], m[~good]]), np.concatenate([m[~good], b[~good]])
-    return None
-
-
-@dataclass
 class Flow:
     """The time function of a flow traced in direction ``d`` of its label variable ``u``
     (``u = ln|t - t_R|`` on a line piece, increasing if ``d = 1``; ``G = d F``, ``tau = d u``).
@@ -181,8 +97,9 @@ class Flow:
     Attributes: ``t_R`` [m]; ``side`` the sign of ``t - t_R`` on a line piece; ``zero`` the
     attracting zero of ``G`` (None: ``G`` of one sign, the characteristics reach the end
     ``sink`` of the arcs), ``slope = G'(zero)``; ``fit`` the Chebyshev series of ``1/G`` (or
-    of ``h``) in ``eta``, ``H`` its integral from 0; ``branches`` the :class:`Branch` of each
-    side (``-1``, ``1``; one, ``1``, without a zero; one, ``-1``, with the zero at ``eta = 1``);
+    of ``h``) in ``eta``, ``H`` its integral from 0; ``branches``
+    the :class:`~psarc.solvers.piecewise.Branch` of each side (``-1``, ``1``; one, ``1``, without
+    a zero; one, ``-1``, with the zero at ``eta = 1``);
     ``integrands`` ``(u, eta) -> (p, q)`` (:func:`autonomous`).
     """
     t_R: float
@@ -198,7 +115,7 @@ class Flow:
     tables: dict = field(default_factory=dict)
 
     def coord(self, eta, sgn):
-        """The coordinate ``v`` of :class:`Branch` at ``eta``.
+        """The coordinate ``v`` of :class:`~psarc.solvers.piecewise.Branch` at ``eta``.
 
         Parameters
         ----------
@@ -212,9 +129,22 @@ class Flow:
         numpy.ndarray
             ``T(eta)``, or ``|eta - z| exp(G'(z) H(eta))``. [-]
         """
+        H = self.time()(eta)[0]
         if self.zero is None:
-            return self.H(eta)
-        return np.abs(eta - self.zero) * np.exp(self.slope * self.H(eta))
+            return H
+        return np.abs(eta - self.zero) * np.exp(self.slope * H)
+
+    def time(self):
+        """``H`` and the fit in piecewise form (:func:`psarc.solvers.piecewise.time_pieces`).
+
+        Returns
+        -------
+        callable
+            ``eta -> (H, fit)``. [-]
+        """
+        if "time" not in self.tables:
+            self.tables["time"] = time_pieces(self)
+        return self.tables["time"]
 
     def advance(self, v0, s):
         """The coordinate after the time ``s`` from ``v0``.
@@ -248,47 +178,6 @@ def _fit(f, lo, hi, degrees, scale=0.0):
         coef = np.abs(fit.coef)
         if np.max(coef[-4:]) <= 1e-13 * max(float(np.max(coef)), scale):
             return fit
-    return None
-
-
-def _invert(fl, v, sgn, lo, hi):
-    """``eta`` in ``[lo, hi]`` with ``coord(eta) = v`` (monotone): Newton-Raphson kept in the
-    bracket (bisection where a step leaves it)."""
-    # H and the fit in one Clenshaw recurrence (their domain [0, 1])
-    both = np.zeros((fl.H.coef.size, 2))
-    both[:, 0], both[:fl.fit.coef.size, 1] = fl.H.coef, fl.fit.coef
-    if fl.zero is None:
-        def f(e):
-            H, fit = _cheb.chebval(2.0 * e - 1.0, both)
-            return H - v, fit
-    else:
-        with np.errstate(divide="ignore"):
-            lv = np.log(v)
-
-        def f(e):
-            dz = e - fl.zero
-            H, fit = _cheb.chebval(2.0 * e - 1.0, both)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                return np.log(np.abs(dz)) + fl.slope * H - lv, 1.0 / dz + fl.slope * fit
-    # the start: interpolated in a table of the coordinate (monotone in eta; one per side)
-    if (lo, hi) not in fl.tables:
-        grid = lo + (hi - lo) * 0.5 * (1.0 - np.cos(np.linspace(0.0, np.pi, START_TABLE)[1:-1]))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            fl.tables[(lo, hi)] = grid, fl.coord(grid, sgn)
-    grid, key = fl.tables[(lo, hi)]
-    rise = 1.0 if key[-1] > key[0] else -1.0
-    e = np.interp(rise * v, rise * key, grid)
-    a, b = np.full(v.shape, lo), np.full(v.shape, hi)
-    for _ in range(60):
-        val, der = f(e)
-        val *= rise
-        a, b = np.where(val < 0.0, e, a), np.where(val > 0.0, e, b)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            step = e - val / (rise * der)
-        # converged: a step within 1e-15, or within the round-off of the coordinate's log
-        if np.all(np.abs(step - e) <= 1e-15 * (1.0 + 1.0 / np.abs(der))):
-            return step
-        e = np.where((step >= a) & (step <= b), step, 0.5 * (a + b))
     return None
 
 
@@ -422,7 +311,7 @@ def autonomous(G, d, integrands, end_zero=False, t_R=0.0, side=1.0):
              else ((1.0, 0.0, 1.0),))
     for sg, lo, hi in sides:
         # (a pencil's, to its zero at the end, needs about 120 pieces: from 128)
-        fl.branches[sg] = _branch(fl, sg, lo, hi, 128 if end_zero else 32)
+        fl.branches[sg] = branch(fl, sg, lo, hi, 128 if end_zero else 32)
         if fl.branches[sg] is None:
             return None
     return fl

@@ -1,0 +1,241 @@
+r"""Piecewise polynomials of the autonomous flows of the characteristics (docs/theory-insert.md
+I-11, I-12): :class:`Branch`, a function as polynomials of low degree on adaptive pieces,
+:func:`piecewise`, which builds one, and :func:`branch`, the inverse of a flow's coordinate
+(``eta`` of ``v``, :class:`psarc.solvers.lineflow.Flow`) by Newton-Raphson, with ``H`` and the
+fit of the flow evaluated on equal pieces of degree 12 (:func:`time_pieces`; their Chebyshev
+series have degree up to 256), as is the coordinate itself.
+"""
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.polynomial import chebyshev as _cheb
+
+#: Degree of the pieces of :class:`Branch`. [-]
+BRANCH_DEGREE = 8
+#: Points of the table of the coordinate that starts the inversion. [-]
+START_TABLE = 1025
+#: Degree and fewest equal pieces of the piecewise form of ``H`` and the fit. [-]
+TIME_DEGREE, TIME_PIECES = 12, 32
+#: Tolerance of that form's last two Chebyshev coefficients, relative to the largest value of
+#: each function. [-]
+TIME_TOL = 2e-16
+
+
+@dataclass
+class Branch:
+    """A function as piecewise polynomials (the pieces ``[edges[k], edges[k + 1]]``, the
+    monomial coefficients ``coef[k]`` of piece ``k`` in its variable on [-1, 1], highest
+    first), such as ``eta`` of the
+    coordinate ``v`` of a characteristic on one side of the zero: ``v = T(eta)`` (no zero; it
+    advances by the time travelled) or ``v = |eta - z| exp(F'(z) H(eta))`` (multiplied by
+    ``exp(F'(z) time)``)."""
+    coef: np.ndarray
+    edges: np.ndarray
+
+    def __post_init__(self):
+        self.cols = [np.ascontiguousarray(c) for c in self.coef.T]
+        self.lo, self.hi = float(self.edges[0]), float(self.edges[-1])
+        self.scale = 2.0 / np.diff(self.edges)
+
+    def eta(self, v):
+        """The function (``eta``) at ``v`` (Horner's rule on each point's piece).
+
+        Parameters
+        ----------
+        v : numpy.ndarray
+            Coordinates in ``[lo, hi]``. [-]
+
+        Returns
+        -------
+        numpy.ndarray
+            ``eta``. [-]
+        """
+        k = np.clip(np.searchsorted(self.edges, v, side="right") - 1, 0, self.coef.shape[0] - 1)
+        y = v - self.edges[k]
+        y *= self.scale[k]
+        y -= 1.0    # the local variable in [-1, 1]
+        cols = self.cols
+        out = cols[0][k]
+        for col in cols[1:]:
+            out *= y
+            out += col[k]
+        return out
+
+
+@functools.lru_cache(maxsize=4)
+def _monomials(n):
+    """Row ``k``: the monomial coefficients of the Chebyshev polynomial ``T_k`` (``n`` rows)."""
+    mono = np.zeros((n, n))
+    for row in range(n):
+        mono[row, :row + 1] = _cheb.cheb2poly(np.eye(n)[row])[:row + 1]
+    return mono
+
+
+def piecewise(f, lo, hi, start, tol):
+    """The :class:`Branch` of ``f`` on ``[lo, hi]``: pieces of degree ``BRANCH_DEGREE`` from
+    ``start`` equal ones, halved until their last two Chebyshev coefficients are within ``tol``;
+    None if ``f`` returns None or that needs pieces narrower than 2^-32 of the first ones.
+
+    Parameters
+    ----------
+    f : callable
+        Values at an array of points, or None.
+    lo, hi : float
+        The interval. [-]
+    start : int
+        Pieces at the start. [-]
+    tol : float
+        Tolerance of the last two Chebyshev coefficients. [-]
+
+    Returns
+    -------
+    Branch or None
+    """
+    n = BRANCH_DEGREE + 1
+    xk = np.cos((2 * np.arange(n) + 1) * np.pi / (2 * n))
+    V = np.linalg.inv(_cheb.chebvander(xk, n - 1))
+    a = np.linspace(lo, hi, start + 1)
+    a, b = a[:-1], a[1:]
+    done = []   # (start, end, Chebyshev coefficients)
+    for _ in range(32):
+        v = 0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * xk
+        e = f(v.ravel())
+        if e is None:
+            return None
+        coef = e.reshape(a.size, n) @ V.T
+        good = np.all(np.isfinite(coef), axis=1) & (np.max(np.abs(coef[:, -2:]), axis=1) <= tol)
+        done += list(zip(a[good], b[good], coef[good], strict=True))
+        if good.all():
+            done.sort(key=lambda piece: piece[0])
+            edges = np.array([piece[0] for piece in done] + [done[-1][1]])
+            # monomials, highest first, for Horner's rule (degree 8: at most 2^7 times the
+            # Chebyshev coefficients)
+            mono = np.stack([piece[2] for piece in done]) @ _monomials(n)
+            return Branch(mono[:, ::-1], edges)
+        m = 0.5 * (a + b)
+        a, b = np.concatenate([a[~good], m[~good]]), np.concatenate([m[~good], b[~good]])
+    return None
+
+
+def branch(fl, sgn, lo, hi, start=32):
+    """The :class:`Branch` of ``eta`` of the coordinate of flow ``fl`` on the side ``sgn``
+    (``eta`` in ``[lo, hi]``): pieces of degree ``BRANCH_DEGREE`` from ``start`` equal ones,
+    halved until their last two Chebyshev coefficients are below 1e-14; None if that fails.
+
+    Parameters
+    ----------
+    fl : Flow
+        :class:`psarc.solvers.lineflow.Flow`.
+    sgn : float
+        The side of the zero. [-]
+    lo, hi : float
+        The range of ``eta`` of the side. [-]
+    start : int, optional
+        Pieces at the start. [-]
+
+    Returns
+    -------
+    Branch or None
+    """
+    v_ends = fl.coord(np.array([lo, hi]), sgn)
+    v_lo, v_hi = float(np.min(v_ends)), float(np.max(v_ends))
+    return piecewise(lambda v: _invert(fl, v, sgn, lo, hi), v_lo, v_hi, start, 1e-14)
+
+
+def time_pieces(fl):
+    """``H`` and the fit of flow ``fl`` (their domain [0, 1]) on ``TIME_PIECES`` (doubled up to
+    eight times) equal pieces of degree ``TIME_DEGREE``, or their Chebyshev series in one array
+    where the pieces' last two Chebyshev coefficients do not fall within ``TIME_TOL`` of each
+    function's largest value.
+
+    Parameters
+    ----------
+    fl : Flow
+        :class:`psarc.solvers.lineflow.Flow`.
+
+    Returns
+    -------
+    callable
+        ``eta -> (H, fit)``, each of the shape of ``eta``.
+    """
+    both = np.zeros((fl.H.coef.size, 2))
+    both[:, 0], both[:fl.fit.coef.size, 1] = fl.H.coef, fl.fit.coef
+
+    def series(e):
+        return _cheb.chebval(2.0 * e - 1.0, both)
+    n = TIME_DEGREE + 1
+    xk = np.cos((2 * np.arange(n) + 1) * np.pi / (2 * n))
+    V = np.linalg.inv(_cheb.chebvander(xk, n - 1))
+    size = np.max(np.abs(series(np.linspace(0.0, 1.0, 257))), axis=1)
+    m = TIME_PIECES
+    for _ in range(4):
+        a = np.arange(m) / m
+        vals = series((a[:, None] + (0.5 + 0.5 * xk) / m).ravel())    # (2, m n)
+        coef = vals.reshape(2, m, n) @ V.T      # (2, m, n) Chebyshev coefficients
+        if np.all(np.isfinite(coef)) and np.all(
+                np.max(np.abs(coef[..., -2:]), axis=(1, 2)) <= TIME_TOL * size):
+            break
+        m *= 2
+    else:
+        return series
+    # monomials, highest first, column j of each function's table
+    mono = (coef @ _monomials(n))[..., ::-1]
+    cols = [[np.ascontiguousarray(mono[f, :, j]) for j in range(n)] for f in (0, 1)]
+
+    def pieces(e):
+        x = e * m
+        k = np.fmin(np.fmax(np.floor(x), 0.0), m - 1.0).astype(np.intp)   # (NaN: piece 0)
+        y = x - k
+        y *= 2.0
+        y -= 1.0
+        out = []
+        for c in cols:
+            r = c[0][k]
+            for col in c[1:]:
+                r *= y
+                r += col[k]
+            out.append(r)
+        return out
+    return pieces
+
+
+def _invert(fl, v, sgn, lo, hi):
+    """``eta`` in ``[lo, hi]`` with ``coord(eta) = v`` (monotone): Newton-Raphson kept in the
+    bracket (bisection where a step leaves it)."""
+    both = fl.time()
+    if fl.zero is None:
+        def f(e):
+            H, fit = both(e)
+            return H - v, fit
+    else:
+        with np.errstate(divide="ignore"):
+            lv = np.log(v)
+
+        def f(e):
+            dz = e - fl.zero
+            H, fit = both(e)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                return np.log(np.abs(dz)) + fl.slope * H - lv, 1.0 / dz + fl.slope * fit
+    # the start: interpolated in a table of the coordinate (monotone in eta; one per side)
+    if (lo, hi) not in fl.tables:
+        grid = lo + (hi - lo) * 0.5 * (1.0 - np.cos(np.linspace(0.0, np.pi, START_TABLE)[1:-1]))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            fl.tables[(lo, hi)] = grid, fl.coord(grid, sgn)
+    grid, key = fl.tables[(lo, hi)]
+    rise = 1.0 if key[-1] > key[0] else -1.0
+    e = np.interp(rise * v, rise * key, grid)
+    a, b = np.full(v.shape, lo), np.full(v.shape, hi)
+    for _ in range(60):
+        val, der = f(e)
+        val *= rise
+        a, b = np.where(val < 0.0, e, a), np.where(val > 0.0, e, b)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = e - val / (rise * der)
+        # converged: a step within 1e-15, or within the round-off of the coordinate's log
+        if np.all(np.abs(step - e) <= 1e-15 * (1.0 + 1.0 / np.abs(der))):
+            return step
+        e = np.where((step >= a) & (step <= b), step, 0.5 * (a + b))
+    return None
