@@ -55,6 +55,9 @@ PANEL_POINTS = 17
 SAFETY = 1.0
 #: Where a characteristic's first panel is split (the rest are halved), a fraction of it. [-]
 FIRST_SPLIT = 0.25
+#: The first panels of a flow with a zero inside the arcs: ``FIRST_TIME / |G'(z)|`` long, at
+#: most ``FIRST_MAX`` of them. [-]
+FIRST_TIME, FIRST_MAX = 4.0, 4
 #: Rounds of panel halving before a characteristic is handed to DOP853. [-]
 MAX_ROUNDS = 30
 #: Samples of ``F`` on [0, 1] for its zeros. [-]
@@ -113,6 +116,7 @@ class Flow:
     branches: dict
     integrands: object
     tables: dict = field(default_factory=dict)
+    first: float = math.inf
 
     def coord(self, eta, sgn):
         """The coordinate ``v`` of :class:`~psarc.solvers.piecewise.Branch` at ``eta``.
@@ -307,6 +311,8 @@ def autonomous(G, d, integrands, end_zero=False, t_R=0.0, side=1.0):
         return None
     fl = Flow(t_R, side, d, zero, slope, zero if zero is not None else
               (1.0 if sgn[0] > 0 else 0.0), fit, fit.integ(lbnd=0.0), {}, integrands)
+    if zero is not None and not end_zero:
+        fl.first = FIRST_TIME / abs(slope)
     sides = (((1.0, zero, 1.0),) * (zero < 1.0) + ((-1.0, 0.0, zero),) if zero is not None
              else ((1.0, 0.0, 1.0),))
     for sg, lo, hi in sides:
@@ -437,6 +443,12 @@ def _quadrature(fl, idx, u0, v0, span, sgn, rtol, j_scale, count, ok):
     rows = []   # (characteristic, panel start, dL, b)
     idx = idx[span[idx] > 0.0]     # (no time travelled: L = 0, J_end = 0)
     ch, a, b = idx, np.zeros(idx.size), span[idx]
+    if fl.first < np.inf and idx.size:   # long spans split up front into panels of ~ first
+        k = np.minimum(np.ceil(b / fl.first), FIRST_MAX).astype(np.intp)
+        ch = np.repeat(idx, k)
+        j = np.arange(ch.size) - np.repeat(np.cumsum(k) - k, k)
+        kk = np.repeat(k, k)
+        a, b = span[ch] * (j / kk), span[ch] * ((j + 1) / kk)
     for _ in range(MAX_ROUNDS):
         if ch.size == 0:
             break
