@@ -26,8 +26,10 @@ reaches the zero analytically: :func:`flow` fits ``T`` and the inverse
 (:class:`~psarc.solvers.piecewise.Branch`, piecewise polynomials), :func:`trace` takes each
 characteristic's end from them (or ``eta = 0`` at the inner end) and integrates in ``u`` on
 adaptive Chebyshev-Lobatto panels (17 points, halved, a characteristic's first panel at a
-quarter, where the last two Chebyshev coefficients of an integrand exceed the tolerance), all
-panels of all characteristics in one rate evaluation a round. Where the flow's assumptions fail
+quarter, where the last two Chebyshev coefficients of an integrand exceed the tolerance; with a
+zero inside the arcs, the first panel ends where the characteristic comes within ``NEAR`` of it
+and the rest starts in panels of ``FIRST_TIME / |G'(z)|``), all panels of all characteristics
+in one rate evaluation a round. Where the flow's assumptions fail
 (``r_b = 0``, more than one zero, a repelling zero or one within 0.02 of an end of the arcs, a
 characteristic leaving the arcs or not converged, non-finite values) the characteristics are
 flagged, and the tracer integrates them with DOP853 instead
@@ -58,6 +60,9 @@ FIRST_SPLIT = 0.25
 #: The first panels of a flow with a zero inside the arcs: ``FIRST_TIME / |G'(z)|`` long, at
 #: most ``FIRST_MAX`` of them. [-]
 FIRST_TIME, FIRST_MAX = 4.0, 4
+#: There, a characteristic's first panel ends where it comes within ``NEAR`` of the zero (where
+#: it sweeps across the arcs fastest, the rest split as above). [-]
+NEAR = 0.1
 #: Rounds of panel halving before a characteristic is handed to DOP853. [-]
 MAX_ROUNDS = 30
 #: Samples of ``F`` on [0, 1] for its zeros. [-]
@@ -443,12 +448,25 @@ def _quadrature(fl, idx, u0, v0, span, sgn, rtol, j_scale, count, ok):
     rows = []   # (characteristic, panel start, dL, b)
     idx = idx[span[idx] > 0.0]     # (no time travelled: L = 0, J_end = 0)
     ch, a, b = idx, np.zeros(idx.size), span[idx]
+    if fl.first < np.inf and idx.size and NEAR > 0.0:
+        # the first panel ends where the characteristic comes within NEAR of the zero
+        sg = sgn[idx]
+        vd = fl.coord(np.clip(fl.zero + sg * NEAR, 0.0, 1.0), sg)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            td = np.log(vd / v0[idx]) / fl.slope
+        pre = (td > 0.0) & (td < b)
+        a = np.where(pre, td, 0.0)
+        first_rows = (idx[pre], np.zeros(pre.sum()), td[pre])
+    else:
+        first_rows = None
     if fl.first < np.inf and idx.size:   # long spans split up front into panels of ~ first
-        k = np.minimum(np.ceil(b / fl.first), FIRST_MAX).astype(np.intp)
+        k = np.minimum(np.ceil((b - a) / fl.first), FIRST_MAX).astype(np.intp)
         ch = np.repeat(idx, k)
         j = np.arange(ch.size) - np.repeat(np.cumsum(k) - k, k)
-        kk = np.repeat(k, k)
-        a, b = span[ch] * (j / kk), span[ch] * ((j + 1) / kk)
+        kk, a0 = np.repeat(k, k), np.repeat(a, k)
+        a, b = a0 + (span[ch] - a0) * (j / kk), a0 + (span[ch] - a0) * ((j + 1) / kk)
+    if first_rows is not None:
+        ch, a, b = (np.concatenate([x, y]) for x, y in zip(first_rows, (ch, a, b), strict=True))
     for _ in range(MAX_ROUNDS):
         if ch.size == 0:
             break
