@@ -391,12 +391,12 @@ class AnnularFamily:
         Returns
         -------
         numpy.ndarray
-            One value per cell (last axis one shorter than ``eta_faces``; docs/theory-insert.md
-            I-5). [m2/rad]
+            One value per cell (last axis one shorter than ``eta_faces``). [m2/rad]
+
+        References
+        ----------
+        docs/theory-insert.md I-5.
         """
-        key = (np.shape(r), np.asarray(r, float).tobytes(), np.asarray(eta_faces, float).tobytes())
-        if self.__dict__.get("_areas", (None,))[0] == key:   # the arcs of the last coefficients()
-            return self._areas[1].copy()                    # call: its areas, the same values
         p, _ = self.arcs(r)
         z = _along(r, p[..., 0]) + _along(r, p[..., 2]) * np.sin(self._theta(p, eta_faces))
         return np.diff(0.5 * z * z, axis=-1)
@@ -421,9 +421,8 @@ class AnnularFamily:
         """
         p, dp, st, ct = self._trig(r, eta_faces)
         z = _along(r, p[..., 0]) + _along(r, p[..., 2]) * st
-        key = (np.shape(r), np.asarray(r, float).tobytes(), np.asarray(eta_faces, float).tobytes())
-        self.__dict__["_areas"] = (key, A := np.diff(0.5 * z * z, axis=-1))   # projected_area's
-        return A.copy(), z * self._flux_2d(r, p, dp, st, ct, eta_faces, k_ratio)
+        return (np.diff(0.5 * z * z, axis=-1),
+                z * self._flux_2d(r, p, dp, st, ct, eta_faces, k_ratio))
 
     def cell_volume(self, r_lo, r_hi, eta_faces):
         """Exact volume per radian of azimuth of the cells between arcs ``r_hi`` (upper) and
@@ -496,9 +495,12 @@ class AnnularFamily:
             th_a = self.arc(float(r))[0][3]
             chord = math.hypot(z[1] - z[0], x[1] - x[0])
             _, mom = segment_area_and_moment(
-                np.array([chord * chord]), np.array([self.theta_w - th_a]),
+                np.array([chord * chord]),
+                np.array([self.theta_w - th_a]),
                 np.array([0.5 * (z[0] + z[1])]),
-                np.array([math.sin(0.5 * (th_a + self.theta_w))]), np.array([chord]))
+                np.array([math.sin(0.5 * (th_a + self.theta_w))]),
+                np.array([chord]),
+            )
             out += self.s * sign * float(mom[0])
         return float(out)
 

@@ -95,25 +95,3 @@ def test_grid_evaluations_equal_the_arc_by_arc_ones(case, kw):
         np.testing.assert_array_equal(W[i], fam.cell_volume(float(r[i + 1]), float(r[i]), ef))
         np.testing.assert_array_equal(A[i], fam.coefficients(float(r[i]), ef, k)[0])
     assert W.min() > 0.0
-
-
-@pytest.mark.parametrize("case,kw", [
-    ("insert3d", dict()),
-    ("rathole3d", dict(cohesion_Pa=2000.0, rathole_half_angle_deg=5.0)),
-])
-def test_projected_area_after_coefficients_equals_its_own_evaluation(case, kw):
-    """The areas kept by the last ``coefficients`` call (those the grid's Courant check computed
-    on the scene's arcs) are ``Delta(z^2)/2`` of the face points, bit for bit, as
-    ``projected_area`` evaluates them itself; they are copies (a caller writing into them
-    changes neither), and other arcs are evaluated."""
-    scene = psarc.build_scene(case, **kw)
-    fam, r, ef = scene.family, scene.r, scene.eta_faces
-    kept = fam.projected_area(r, ef)
-    z = fam.points(r, ef)[0]   # the faces' distances from the axis: Delta(z^2)/2 per cell
-    fresh = np.diff(0.5 * z * z, axis=-1)
-    assert np.array_equal(kept, fresh)
-    kept[...] = np.nan
-    A, _ = fam.coefficients(r, ef, scene.k_ratio)
-    A[...] = np.nan
-    assert np.array_equal(fam.projected_area(r, ef), fresh)
-    assert np.array_equal(fam.projected_area(r[::2], ef), fresh[::2])
