@@ -409,8 +409,30 @@ class _Terminated(BaseException):  # not an Exception: no design catches it
     pass
 
 
-def _raise_terminated(signum, frame):
-    raise _Terminated(signal.Signals(signum).name)
+class _Stops:
+    """The sweep's SIGINT and SIGTERM handler: raises ``KeyboardInterrupt`` or
+    :class:`_Terminated`, but while ``held`` (a chunk of rows being written and counted) keeps
+    the exception until :meth:`release`. Blocking the signals cannot do this: another thread of
+    the process (the worker pool's) may take a process-directed signal, and Python then raises
+    it in the main thread wherever that thread is."""
+
+    def __init__(self):
+        self.held, self.pending = False, None
+
+    def __call__(self, signum, frame):
+        exc = (KeyboardInterrupt() if signum == signal.SIGINT
+               else _Terminated(signal.Signals(signum).name))
+        if self.held:
+            self.pending = self.pending or exc
+        else:
+            raise exc
+
+    def release(self):
+        """End the hold; raise the signal that came during it, if any."""
+        self.held, exc = False, self.pending
+        if exc is not None:
+            self.pending = None
+            raise exc
 
 
 # ---- the sweep -------------------------------------------------------------------------------
@@ -549,18 +571,24 @@ def sweep(case: str, grid, *, method: str = "explicit", quantities=None, wall_he
     bar = pio.ProgressBar(designs.count, enabled=progress)
     done = refused = 0
     reason = None
-    old_term = None
+    stops, old = _Stops(), {}
     if threading.current_thread() is threading.main_thread():
-        old_term = signal.signal(signal.SIGTERM, _raise_terminated)
+        old[signal.SIGTERM] = signal.signal(signal.SIGTERM, stops)
+        if signal.getsignal(signal.SIGINT) is signal.default_int_handler:   # not if ignored
+            old[signal.SIGINT] = signal.signal(signal.SIGINT, stops)
     chunks = _run(cfg, designs, int(jobs), chunk_size)
     try:
         for rows in chunks:
+            # a signal waits until the rows are written and counted: the status line's count is
+            # that of the rows in the file
+            stops.held = True
             if sink is not None:
                 sink.write(rows)
             else:
                 kept.extend(rows)
             done += len(rows)
             refused += sum(1 for r in rows if r[-1])
+            stops.release()
             bar.update(done)
     except KeyboardInterrupt:
         reason = "interrupted by SIGINT (Ctrl-C)"
@@ -572,9 +600,10 @@ def sweep(case: str, grid, *, method: str = "explicit", quantities=None, wall_he
             sink.finish(f"{reason}, after {done} of {designs.count} designs ({refused} refused)")
         raise
     finally:
+        stops.held = False   # (an error while a chunk was written)
         chunks.close()   # stops the workers
-        if old_term is not None:
-            signal.signal(signal.SIGTERM, old_term)
+        for signum, handler in old.items():
+            signal.signal(signum, handler)
         bar.close(done)
     if reason is not None:
         if sink is not None:
