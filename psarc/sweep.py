@@ -429,9 +429,8 @@ class _Stops:
 
     def release(self):
         """End the hold; raise the signal that came during it, if any."""
-        self.held, exc = False, self.pending
+        self.held, exc, self.pending = False, self.pending, None
         if exc is not None:
-            self.pending = None
             raise exc
 
 
