@@ -44,10 +44,10 @@ import math
 
 import numpy as np
 
-from ..annular_arcs import LINE
+from ..annular_arcs import LINE, PENCIL
 from ..geometry import HOPPER, centred_family
 from ..params import resolutions
-from .chebyshev import barycentric, interpolate_even, second_kind, unit_first_kind
+from .chebyshev import barycentric, barycentric_rows, interpolate_even, second_kind, unit_first_kind
 from .spectral import solve_nodes
 from .tracing import RTOL, ArcTable, Corner, Tracer, _is_axis, rates
 
@@ -57,7 +57,9 @@ __all__ = ["solve_characteristics", "field_values", "regions", "Region", "Nodes"
 DEFAULT_NODES = 40   # Chebyshev points per smooth interval (checked against 60: docs/numerics.md)
 SPLIT_TOL = 1e-8  # a region whose n-point wall interpolant misses its finer one by more is halved
 MAX_SPLITS = 6       # at most 6 halvings (1/64 of a region)
-FIELD_NODES = 32     # field: at most 32 x 32 points per region (its own estimate in the result)
+FIELD_NODES = (32, 32)  # field: at most 32 (t) x 32 (eta) points per region (its own estimate)
+APEX_FIELD_NODES = (22, 32)  # a pencil's field on its graded map (Region.var, Region.field_map)
+APEX_GRADE = (0.1, 0.3, 3.0)  # that map's (w, eps0, c) (docs/theory-insert.md I-11); None: plain
 ODE_ERROR_FACTOR = 2.0  # integration error <= 2 RTOL of the largest wall stress (measured 1.7)
 AXIS_ETA = 1e-7      # inner end of an axis piece (z = 0 is singular; sigma is even in z: O(eta^2))
 
@@ -135,33 +137,41 @@ class Region:
     which the stress is smooth, all traced to one source (``from_top``: the top arc, else the
     inflow inner end)."""
 
-    def __init__(self, j, lo, hi, from_top, eta_lo=None, eta_hi=None, t_sing=None):
+    def __init__(self, j, lo, hi, from_top, eta_lo=None, eta_hi=None, t_sing=None, apex=None):
         self.j, self.lo, self.hi, self.from_top = j, lo, hi, from_top
         self.t_sing = t_sing
-        self._args = (eta_lo, eta_hi, t_sing)
+        self.apex = apex   # (t_a, L): an insert apex at the top of the region's piece, its length
+        self.graded = apex is not None and APEX_GRADE is not None   # field: Region.field_map
+        self._args = (eta_lo, eta_hi, t_sing, apex)
         self.eta_lo = eta_lo or (lambda t: np.zeros_like(t))
         self.eta_hi = eta_hi or (lambda t: np.ones_like(t))
         self.wall = eta_hi is None
         self.inner = eta_lo is None
 
-    def var(self, t):
+    def var(self, t, field=False):
         """Interpolation variable: ``t``, or ``ln(t - t_sing)`` towards a singular label (the
-        outlet edge of a rat hole, about which its arcs are similar: power laws there).
+        outlet edge of a rat hole, about which its arcs are similar: power laws there); with
+        ``field`` in a pencil (``graded``) ``-asinh((t_a - t) / (w L))``, its Chebyshev points
+        clustered towards the insert apex ``t_a`` (``L`` the piece's length; :data:`APEX_GRADE`).
 
         Parameters
         ----------
         t : float or array_like
             March labels. [m]
+        field : bool, optional
+            The field's variable (default False: the wall's and inner end's).
 
         Returns
         -------
         numpy.ndarray
-            ``t`` [m], or ``ln(t - t_sing)`` [ln m].
+            ``t`` [m], ``ln(t - t_sing)`` [ln m] or the asinh [-].
         """
         t = np.asarray(t, dtype=float)
+        if field and self.graded:
+            return -np.arcsinh((self.apex[0] - t) / (APEX_GRADE[0] * self.apex[1]))
         return t if self.t_sing is None else np.log(np.maximum(t - self.t_sing, 1e-300))
 
-    def nodes(self, n):
+    def nodes(self, n, field=False):
         """``n`` Chebyshev points (second kind) of the interval in :meth:`var`: labels, their
         variable values and barycentric weights.
 
@@ -169,24 +179,28 @@ class Region:
         ----------
         n : int
             Number of points. [-]
+        field : bool, optional
+            In the field's variable (default False).
 
         Returns
         -------
         t, x, w : numpy.ndarray
             Labels [m], variable values (as :meth:`var`) and barycentric weights [-].
         """
-        x, w = second_kind(n, float(self.var(self.lo)), float(self.var(self.hi)))
-        t = self.label(x)
+        x, w = second_kind(n, float(self.var(self.lo, field)), float(self.var(self.hi, field)))
+        t = self.label(x, field)
         t[0], t[-1] = self.lo, self.hi
         return t, x, w
 
-    def label(self, x):
+    def label(self, x, field=False):
         """The label of the variable value ``x`` (inverse of :meth:`var`).
 
         Parameters
         ----------
         x : float or array_like
-            Variable values (as :meth:`var`: [m] or [ln m]).
+            Variable values (as :meth:`var`).
+        field : bool, optional
+            ``x`` in the field's variable (default False).
 
         Returns
         -------
@@ -194,7 +208,38 @@ class Region:
             March labels. [m]
         """
         x = np.asarray(x, dtype=float)
+        if field and self.graded:
+            return self.apex[0] + APEX_GRADE[0] * self.apex[1] * np.sinh(x)
         return x if self.t_sing is None else self.t_sing + np.exp(x)
+
+    def field_map(self, t, u, inverse=False):
+        """Arc positions of the field's variable ``u`` in [0, 1] across the arcs ``t``:
+        ``eta = eta_lo + s (eta_hi - eta_lo)``, ``s = u``, or in a pencil (``graded``)
+        ``s = eps sinh(u asinh(1 / eps))``, ``eps = eps0 + c (t_a - t) / L``: Gauss points in
+        ``u`` cluster at the insert surface, the more the nearer the apex, where the stress is
+        nearly a function of ``eta / (t_a - t)`` (:data:`APEX_GRADE`).
+
+        Parameters
+        ----------
+        t : array_like
+            March labels, one per point. [m]
+        u : array_like
+            ``u`` (``inverse``: ``s``), broadcast to ``t``. [-]
+        inverse : bool, optional
+            From the scaled positions ``s`` to ``u`` (default False: ``u`` to ``eta``).
+
+        Returns
+        -------
+        numpy.ndarray
+            Arc positions ``eta`` (``inverse``: ``u``). [-]
+        """
+        t, u = np.asarray(t, dtype=float), np.asarray(u, dtype=float)
+        if self.graded:
+            eps = APEX_GRADE[1] + APEX_GRADE[2] * (self.apex[0] - t) / self.apex[1]
+            a = np.arcsinh(1.0 / eps)
+            u = np.arcsinh(u / eps) / a if inverse else eps * np.sinh(u * a)
+        lo, hi = (0.0, 1.0) if inverse else self.bounds(t)
+        return lo + u * (hi - lo)
 
     def split(self):
         """The two halves (in :meth:`var`)."""
@@ -301,7 +346,8 @@ def regions(tracer, inner_sigma):
             ts = similarity_label(fam, p)
             if ts is not None:
                 tracer.t_sing[j] = ts
-            out.append(Region(j, p.t_lo, p.t_hi, True, t_sing=ts))
+            apex = (p.t_hi, p.t_hi - p.t_lo) if p.kind == PENCIL else None
+            out.append(Region(j, p.t_lo, p.t_hi, True, t_sing=ts, apex=apex))
         return out
     if len(fam.pieces) != 1:
         raise ValueError("a prescribed inner stress needs a one-piece family (the rat hole)")
@@ -403,11 +449,13 @@ def solve_characteristics(scene, n_modes: int | None = None, inner_sigma=None, e
     eta_out : array, optional
         Arc positions of the field (default: the cell centres).
     field : bool
-        Also the field at ``(scene.r, eta_out)``: traced at ``n_field`` x ``n_field`` Chebyshev
-        points (default ``min(n_modes, 32)``) of every region, interpolated.
-    n_field : int, optional
-        Points per direction of the field's tensor grid in each region (default
-        ``min(n_modes, 32)``). [-]
+        Also the field at ``(scene.r, eta_out)``: traced on a tensor grid of every region
+        (Chebyshev points in :meth:`Region.var`, Gauss points in the variable of
+        :meth:`Region.field_map`: graded towards the apex in a pencil), interpolated.
+    n_field : int or (int, int), optional
+        Points of the field's tensor grid in each region, per direction or as ``(in t, in
+        eta)`` (default :data:`FIELD_NODES`, a pencil's graded grid :data:`APEX_FIELD_NODES`,
+        each at most ``n_modes``). [-]
 
     Returns
     -------
@@ -427,7 +475,8 @@ def solve_characteristics(scene, n_modes: int | None = None, inner_sigma=None, e
     insert loads integrate them, :func:`psarc.loads.insert_forces_accurate`).
     """
     n1, n2 = resolutions(n_modes, DEFAULT_NODES)
-    nf = min(n1, FIELD_NODES) if n_field is None else n_field
+    nf = n_field if n_field is not None else (lambda reg: tuple(   # each region its own
+        min(n1, c) for c in (APEX_FIELD_NODES if reg.graded else FIELD_NODES)))
     eta_out = scene.eta_centres if eta_out is None else np.asarray(eta_out, dtype=float)
     tracer = Tracer(scene)
     regs = regions(tracer, inner_sigma)
@@ -520,8 +569,9 @@ def _probe_error(entry):
 
 def _trace_regions(tracer, regs, n1, n2, nf, inner_sigma, eta_range=(0.0, 1.0)):
     """Trace, in one batch, the wall nodes (``n1`` and ``n2`` Chebyshev points), the inner-end
-    nodes (``n2``) and the field nodes (``nf`` x ``nf``, none if 0) of the regions; returns one
-    entry per region with the interpolation data and the traced values."""
+    nodes (``n2``) and the field nodes (``nf`` x ``nf``, the pair ``nf`` or ``nf(region)``,
+    none if 0) of the regions; returns one entry per region with the interpolation data and
+    the traced values."""
     nodes, entries = Nodes(), []
     for reg in regs:
         entry = {"reg": reg}
@@ -534,18 +584,18 @@ def _trace_regions(tracer, regs, n1, n2, nf, inner_sigma, eta_range=(0.0, 1.0)):
                 t, x, w = reg.nodes(n)
                 entry[key] = (x, w, nodes.add(t, _inner_eta(tracer, reg.j), True))
         if nf:
-            nt, ne = (nf, nf) if np.ndim(nf) == 0 else nf
-            t, x, w = reg.nodes(nt)
+            nt, ne = nf(reg) if callable(nf) else (nf, nf) if np.ndim(nf) == 0 else nf
+            t, x, w = reg.nodes(nt, field=True)
             xi, wi = unit_first_kind(ne)
-            lo_e, hi_e = reg.eta_lo(t), reg.eta_hi(t)
-            E = lo_e[:, None] + xi[None, :] * (hi_e - lo_e)[:, None]
-            entry["field"] = (x, w, xi, wi, nodes.add(np.repeat(t, ne), E.ravel(), reg.from_top))
+            tt = np.repeat(t, ne)
+            entry["field"] = (x, w, xi, wi,
+                              nodes.add(tt, reg.field_map(tt, np.tile(xi, nt)), reg.from_top))
             # probes midway between nodes (where interpolation errs most), on both diagonals
-            tm = reg.label(0.5 * (x[1:] + x[:-1]))
+            tm = reg.label(0.5 * (x[1:] + x[:-1]), field=True)
             sm = 0.5 * (xi[1:] + xi[:-1])
             sm = sm[np.round(np.linspace(0, sm.size - 1, tm.size)).astype(int)]
             tp, sp = np.concatenate([tm, tm]), np.concatenate([sm, sm[::-1]])
-            ep = reg.eta_lo(tp) + sp * (reg.eta_hi(tp) - reg.eta_lo(tp))
+            ep = reg.field_map(tp, sp)
             keep = (ep >= eta_range[0]) & (ep <= eta_range[1])   # where the field is wanted
             tp, ep = tp[keep], ep[keep]
             entry["probe"] = (tp, ep, nodes.add(tp, ep, reg.from_top))
@@ -615,13 +665,15 @@ def field_values(plan, t, eta, grid: bool = False):
         if sel.size == 0:
             continue
         V = vals.reshape(x.size, xi.size)
-        Vt = barycentric(V.T, x, w, reg.var(ul)).T    # (n_labels, n_xi)
-        if grid and reg.wall and reg.inner:   # whole arcs: s = eta, the same on every arc
-            out[sel] = barycentric(Vt, xi, wi, positions)[at, pos[sel]]
+        Vt = barycentric(V.T, x, w, reg.var(ul, field=True)).T    # (n_labels, n_xi)
+        if grid and reg.wall and reg.inner:   # whole arcs: the same positions on every arc
+            on_arcs = (barycentric_rows(Vt, xi, wi, reg.field_map(ul[:, None], positions, True))
+                       if reg.graded else barycentric(Vt, xi, wi, positions))  # (u = eta)
+            out[sel] = on_arcs[at, pos[sel]]
             done[sel] = True
             continue
         width = np.maximum(hi_u - lo_u, 1e-300)
-        s = (eta[sel] - lo_u[at]) / width[at]
+        s = reg.field_map(ul[at], (eta[sel] - lo_u[at]) / width[at], inverse=True)
         val = np.empty(sel.size)
         # a point on a node (within 1e-15) takes its value: its nearest node, found by bisection
         # (xi ascending), instead of a (points x nodes) comparison

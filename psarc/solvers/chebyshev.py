@@ -197,6 +197,37 @@ def barycentric(values, x, w, x_out):
     return out
 
 
+def barycentric_rows(values, x, w, x_out):
+    """Barycentric interpolation of each row of ``values`` at that row's own points.
+
+    Parameters
+    ----------
+    values : ndarray
+        ``(m, n)``: values on the nodes, one row per function.
+    x, w : ndarray
+        The ``n`` nodes and their barycentric weights.
+    x_out : array_like
+        ``(m, k)``: the points of each row (exact where a point is a node).
+
+    Returns
+    -------
+    ndarray
+        ``(m, k)``.
+    """
+    x_out = np.asarray(x_out, dtype=float)
+    diff = x_out[..., None] - x                       # (m, k, n)
+    exact = np.abs(diff) <= 1e-15
+    hit = bool(exact.any())
+    if hit:
+        diff[exact] = 1.0
+    c = np.divide(w, diff, out=diff)
+    out = np.einsum("mkn,mn->mk", c, values) / c.sum(axis=-1)
+    if hit:
+        i, k, j = np.nonzero(exact)
+        out[i, k] = values[i, j]
+    return out
+
+
 def interpolate_parity(values, m: int, eta, parity: int = 1):
     """Interpolant of an even (``parity=1``) or odd (``-1``) function known on the half nodes.
 
