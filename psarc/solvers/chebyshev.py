@@ -221,7 +221,7 @@ def barycentric_rows(values, x, w, x_out):
     if hit:
         diff[exact] = 1.0
     c = np.divide(w, diff, out=diff)
-    out = np.einsum("mkn,mn->mk", c, values) / c.sum(axis=-1)
+    out = np.matmul(c, values[:, :, None])[..., 0] / c.sum(axis=-1)
     if hit:
         i, k, j = np.nonzero(exact)
         out[i, k] = values[i, j]
