@@ -40,6 +40,7 @@ from .annular_arcs import (
     PENCIL,
     ArcCache,
     InnerPiece,
+    by_runs,
     closed_form_line_arc,
     label_through,
 )
@@ -156,8 +157,7 @@ class AnnularFamily:
             return memo[key]
         p, dp = self._cache().many(r.ravel())
         p, dp = p.reshape(r.shape + (4,)), dp.reshape(r.shape + (4,))
-        p.flags.writeable = False
-        dp.flags.writeable = False
+        p.flags.writeable = dp.flags.writeable = False
         if len(memo) < 64:
             memo[key] = (p, dp)
         return p, dp
@@ -274,7 +274,7 @@ class AnnularFamily:
 
     def _trig(self, r, eta):   # the arcs of r, and sin, cos of theta at eta
         p, dp = self.arcs(r)
-        return p, dp, np.sin(th := self._theta(p, eta)), np.cos(th)
+        return p, dp, *by_runs(p, lambda q: self._theta(q, eta), np.sin, np.cos)
 
     def r_derivatives(self, r, eta):
         """Derivatives of the position along the march label at fixed ``eta``.
@@ -315,10 +315,9 @@ class AnnularFamily:
         z_eta, x_eta : numpy.ndarray
             ``dz/deta`` and ``dx/deta`` (broadcast as :meth:`points`). [m]
         """
-        p, _ = self.arcs(r)
-        th = self._theta(p, eta)
+        p, _, st, ct = self._trig(r, eta)
         R, turn = _along(r, p[..., 2]), _along(r, self.theta_w - p[..., 3])
-        return R * np.cos(th) * turn, -self.s * R * np.sin(th) * turn
+        return R * ct * turn, -self.s * R * st * turn
 
     # ---- coefficients of the conservation law ---------------------------------------------
     def flux_coefficient_2d(self, r, eta, k_ratio: float):
@@ -398,7 +397,8 @@ class AnnularFamily:
         docs/theory-insert.md I-5.
         """
         p, _ = self.arcs(r)
-        z = _along(r, p[..., 0]) + _along(r, p[..., 2]) * np.sin(self._theta(p, eta_faces))
+        (st,) = by_runs(p, lambda q: self._theta(q, eta_faces), np.sin)
+        z = _along(r, p[..., 0]) + _along(r, p[..., 2]) * st
         return np.diff(0.5 * z * z, axis=-1)
 
     def coefficients(self, r, eta_faces, k_ratio: float):

@@ -559,6 +559,21 @@ def arc_parameters(ts, piece: InnerPiece, alpha, theta_w, s=1):
     return p, dp
 
 
+def by_runs(p, theta_of, *funcs):
+    """``f(theta_of(p))`` for each ``f`` of ``funcs``, on arcs ``p`` (rows ``(z_c, x_c, R,
+    theta_a)``): each run of arcs with one inner angle (bit for bit: a line piece's) evaluated
+    once, where the runs are at most half the arcs. The same values as on every arc."""
+    th_a = p[..., 3]
+    if th_a.ndim == 1 and th_a.size > 1:
+        bits = th_a.view(np.int64)
+        starts = np.flatnonzero(np.concatenate(([True], bits[1:] != bits[:-1])))
+        if 2 * starts.size <= th_a.size:
+            th, runs = theta_of(p[starts]), np.diff(starts, append=th_a.size)
+            return tuple(np.repeat(f(th), runs, axis=0) for f in funcs)
+    th = theta_of(p)
+    return tuple(f(th) for f in funcs)
+
+
 class ArcCache:
     """The solved arcs of a family, cached on it: sorted labels with their ``p, dp`` rows (the
     closed form, :func:`arc_parameters`) and a dict of the arcs solved one at a time (by
