@@ -352,7 +352,9 @@ def family_grid(family, eta_faces, k_ratio, n_arcs=None, axis_grid=None,
                 singular_labels=None):
     """March labels of all pieces, top down, with every piece end on the grid.
 
-    ``axis_grid``: labels to use on the first piece (e.g. the plain cone's own grid, shifted);
+    ``axis_grid``: labels to use on the first piece where ``n_arcs`` is unset (e.g. the plain
+    cone's own grid, shifted; its steps count as they are, the piece's Courant integral is not
+    sampled);
     ``singular_labels``: per piece, the label towards which the Courant number grows like
     ``1/(t - t_s)`` (default 0). With ``n_arcs`` given, the steps are shared among the pieces in
     proportion to their automatic counts, and an unstable result (largest Courant number > 1)
@@ -380,9 +382,12 @@ def family_grid(family, eta_faces, k_ratio, n_arcs=None, axis_grid=None,
     """
     pieces = family.pieces
     sing = singular_labels or [0.0] * len(pieces)
-    integrals = [courant_integral(family, p.t_hi, p.t_lo, ts, eta_faces, k_ratio)
-                 for p, ts in zip(pieces, sing, strict=True)]
-    auto = [max(MIN_PIECE_STEPS, math.ceil(cum[-1] / 0.8)) for _, cum in integrals]
+    given = axis_grid is not None and n_arcs is None   # the first piece's labels, its steps
+    integrals = [None if i == 0 and given else
+                 courant_integral(family, p.t_hi, p.t_lo, ts, eta_faces, k_ratio)
+                 for i, (p, ts) in enumerate(zip(pieces, sing, strict=True))]
+    auto = [len(axis_grid) - 1 if item is None else
+            max(MIN_PIECE_STEPS, math.ceil(item[1][-1] / 0.8)) for item in integrals]
     n_cells = eta_faces.size - 1
     check_cost(sum(auto) if n_arcs is None else n_arcs, n_cells,
                what="the stable grid needs" if n_arcs is None else "the grid has")
@@ -439,11 +444,11 @@ def _labels(family, integrals, counts, axis_grid):
     """March labels of every piece with ``counts`` steps (None: automatic), top down, from the
     pieces' Courant integrals (:func:`courant_integral`)."""
     parts = []
-    for i, (p, (samples, cum), n) in enumerate(zip(family.pieces, integrals, counts, strict=True)):
+    for i, (p, item, n) in enumerate(zip(family.pieces, integrals, counts, strict=True)):
         if i == 0 and axis_grid is not None and n is None:
             g = np.asarray(axis_grid, dtype=float)
         else:
-            g = split_integral(samples, cum, p.t_hi, p.t_lo, n_steps=n)
+            g = split_integral(*item, p.t_hi, p.t_lo, n_steps=n)
         parts.append(g if i == 0 else g[1:])
     return np.concatenate(parts)
 

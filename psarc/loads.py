@@ -41,8 +41,8 @@ def _piece_index(fam, t):
 
 def _insert_rows(scene):
     """Arcs whose inner end lies on the insert (apex zone and insert pieces)."""
-    names = np.array([p.name for p in scene.family.pieces])
-    return np.isin(names[_piece_index(scene.family, scene.r)], INSERT_PIECES)
+    on = np.array([p.name in INSERT_PIECES for p in scene.family.pieces])
+    return on[_piece_index(scene.family, scene.r)]
 
 
 def _inner_ends(fam, t):
@@ -333,6 +333,7 @@ def insert_table(scene, sigma_eff, slices, inner_eff=None) -> pd.DataFrame:
     l, zq, xq, psi = surf["l_m"], surf["z_m"], surf["x_m"], surf["psi_rad"]
     sig_n, tau, pv, ph = surf["sigma_n_Pa"], surf["tau_Pa"], surf["p_v_Pa"], surf["p_h_Pa"]
     fam = scene.family
+    names = [p.name for p in fam.pieces]
     # Cumulative vertical force: effective boundary flux of each step on the insert, minus the
     # isotropic part T over the projected area of the contact strip (docs/theory-insert.md I-7).
     if slices is not None:
@@ -347,7 +348,7 @@ def insert_table(scene, sigma_eff, slices, inner_eff=None) -> pd.DataFrame:
         )
     return pd.DataFrame({
         "arc": rows, "l_m": l, "z_m": zq, "x_m": xq,
-        "piece": [fam.pieces[j].name for j in _piece_index(fam, t)],
+        "piece": [names[j] for j in _piece_index(fam, t).tolist()],
         "contact_deg": np.degrees(psi),
         "sigma_R_Pa": sr - scene.T, "sigma_theta_Pa": st - scene.T,
         "sigma_n_Pa": sig_n, "tau_Pa": tau,
