@@ -559,19 +559,21 @@ def arc_parameters(ts, piece: InnerPiece, alpha, theta_w, s=1):
     return p, dp
 
 
-def by_runs(p, theta_of, *funcs):
-    """``f(theta_of(p))`` for each ``f`` of ``funcs``, on arcs ``p`` (rows ``(z_c, x_c, R,
-    theta_a)``): each run of arcs with one inner angle (bit for bit: a line piece's) evaluated
-    once, where the runs are at most half the arcs. The same values as on every arc."""
+def by_runs(p, theta, *funcs):
+    """``f(theta)`` for each ``f`` of ``funcs``, ``theta`` the angles along arcs ``p`` (rows
+    ``(z_c, x_c, R, theta_a)``; a row of ``theta`` a function of its ``theta_a``): once per run
+    of arcs with one inner angle (bit for bit: a line piece's) where that saves work. The
+    same values."""
     th_a = p[..., 3]
-    if th_a.ndim == 1 and th_a.size > 1:
-        bits = th_a.view(np.int64)
-        starts = np.flatnonzero(np.concatenate(([True], bits[1:] != bits[:-1])))
+    if th_a.ndim == 1 and np.ndim(theta) == 2 and np.size(theta) >= 2048:
+        new = np.empty(th_a.size, dtype=bool)
+        new[0] = True
+        np.not_equal(th_a[1:].view(np.int64), th_a[:-1].view(np.int64), out=new[1:])
+        starts = np.flatnonzero(new)
         if 2 * starts.size <= th_a.size:
-            th, runs = theta_of(p[starts]), np.diff(starts, append=th_a.size)
-            return tuple(np.repeat(f(th), runs, axis=0) for f in funcs)
-    th = theta_of(p)
-    return tuple(f(th) for f in funcs)
+            runs = np.diff(np.concatenate((starts, [th_a.size])))
+            return tuple(np.repeat(f(theta[starts]), runs, axis=0) for f in funcs)
+    return tuple(f(theta) for f in funcs)
 
 
 class ArcCache:

@@ -95,3 +95,29 @@ def test_grid_evaluations_equal_the_arc_by_arc_ones(case, kw):
         np.testing.assert_array_equal(W[i], fam.cell_volume(float(r[i + 1]), float(r[i]), ef))
         np.testing.assert_array_equal(A[i], fam.coefficients(float(r[i]), ef, k)[0])
     assert W.min() > 0.0
+
+
+@pytest.mark.parametrize("case,kw", [
+    ("insert3d", dict()),
+    ("insert3d", dict(state="active")),
+    ("rathole3d", dict(cohesion_Pa=2000.0, rathole_half_angle_deg=5.0)),
+])
+def test_angles_once_per_run_of_arcs_are_every_arcs_angles(case, kw):
+    # sin and cos of the angles along the arcs are taken once per run of arcs with one inner
+    # angle (psarc.annular_arcs.by_runs: a line piece's arcs share theirs): bit for bit what
+    # each arc gives on its own, on the scene's grid (pieces of both kinds, runs and single arcs)
+    scene = psarc.build_scene(case, **kw)
+    fam, t, ef = scene.family, scene.r, scene.eta_faces
+    p, _ = fam.arcs(t)
+    assert np.unique(p[:, 3]).size < t.size / 2       # the runs are taken
+    A, B = fam.coefficients(t, ef, scene.k_ratio)
+    z, x = fam.points(t, ef)
+    z_eta, x_eta = fam.eta_derivatives(t, ef)
+    area = fam.projected_area(t, ef)
+    for i in range(0, t.size, max(1, t.size // 40)):
+        Ai, Bi = fam.coefficients(t[i], ef, scene.k_ratio)     # one arc: every angle its own
+        zi, xi = fam.points(t[i], ef)
+        ze, xe = fam.eta_derivatives(t[i], ef)
+        for got, one in ((A[i], Ai), (B[i], Bi), (z[i], zi), (x[i], xi), (z_eta[i], ze),
+                         (x_eta[i], xe), (area[i], Ai)):
+            assert np.array_equal(got.view(np.int64), one.view(np.int64))
