@@ -325,6 +325,11 @@ def insert_table(scene, sigma_eff, slices, inner_eff=None) -> pd.DataFrame:
     pandas.DataFrame
         The columns above; stresses in Pa, forces in N (whole vessel).
     """
+    return pd.DataFrame(_insert_columns(scene, sigma_eff, slices, inner_eff))
+
+
+def _insert_columns(scene, sigma_eff, slices, inner_eff):
+    """The columns of :func:`insert_table`, a dict of arrays."""
     rows = np.nonzero(_insert_rows(scene))[0]
     t = scene.r[rows]
     sr = sigma_eff[rows, 0] if inner_eff is None else np.asarray(inner_eff, float)[rows]
@@ -346,7 +351,7 @@ def insert_table(scene, sigma_eff, slices, inner_eff=None) -> pd.DataFrame:
         vf = scene.vessel_factor * np.concatenate(
             [[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(l))]
         )
-    return pd.DataFrame({
+    return {
         "arc": rows, "l_m": l, "z_m": zq, "x_m": xq,
         "piece": [names[j] for j in _piece_index(fam, t).tolist()],
         "contact_deg": np.degrees(psi),
@@ -355,7 +360,7 @@ def insert_table(scene, sigma_eff, slices, inner_eff=None) -> pd.DataFrame:
         "mobilised_friction_deg": np.degrees(np.arctan2(tau, sig_n + scene.T)),
         "p_vertical_Pa": pv, "p_horizontal_Pa": ph,
         "vertical_force_N": vf,
-    })
+    }
 
 
 def insert_forces(table: pd.DataFrame, vessel_factor: float = 2.0 * math.pi) -> dict:
@@ -370,8 +375,8 @@ def insert_forces(table: pd.DataFrame, vessel_factor: float = 2.0 * math.pi) -> 
 
     Parameters
     ----------
-    table : pandas.DataFrame
-        :func:`insert_table`.
+    table : pandas.DataFrame or dict of array_like
+        :func:`insert_table` (or its columns).
     vessel_factor : float
         From one radian to the whole vessel, ``2 pi``. [-]
 
@@ -380,10 +385,10 @@ def insert_forces(table: pd.DataFrame, vessel_factor: float = 2.0 * math.pi) -> 
     dict
         The forces above. [N]
     """
-    l, z = table["l_m"].to_numpy(), table["z_m"].to_numpy()
-    pv, ph = table["p_vertical_Pa"].to_numpy(), table["p_horizontal_Pa"].to_numpy()
+    l, z, pv, ph, vf = (np.asarray(table[k], dtype=float) for k in (
+        "l_m", "z_m", "p_vertical_Pa", "p_horizontal_Pa", "vertical_force_N"))
     return {
-        "vertical_force_N": float(table["vertical_force_N"].iloc[-1]),
+        "vertical_force_N": float(vf[-1]),
         "vertical_force_trapz_N": float(vessel_factor * np.trapezoid(pv * z, l)),
         "horizontal_force_net_N": 0.0,
         "horizontal_force_half_N": float(2.0 * np.trapezoid(ph * z, l)),
@@ -443,8 +448,8 @@ def insert_summary(scene, table, slices) -> dict:
     ----------
     scene : psarc.scene.Scene
         An insert3d scene.
-    table : pandas.DataFrame
-        :func:`insert_table`.
+    table : pandas.DataFrame or dict of array_like
+        :func:`insert_table` (or its columns).
     slices : pandas.DataFrame or None
         The explicit march's slice table.
 
@@ -632,15 +637,15 @@ def stability_index(s1, s2, s3, J_mc: float, T: float):
 
 # ---- the tables of a scene's inner surface ----------------------------------------------------
 def _insert_loads(scene, sigma_eff, slices, inner_eff, inner_regions=None):
-    table = insert_table(scene, sigma_eff, slices, inner_eff=inner_eff)
-    meta = insert_summary(scene, table, slices)
+    columns = _insert_columns(scene, sigma_eff, slices, inner_eff)   # one table, built once
+    meta = insert_summary(scene, columns, slices)
     if inner_regions is not None:   # accurate: integrate the solver's interpolants
         acc = insert_forces_accurate(scene, inner_regions)
-        table["vertical_force_N"] = acc["cumulative_N"]
+        columns["vertical_force_N"] = acc["cumulative_N"]
         meta.update({"insert_vertical_force_N": acc["vertical_force_N"],
                      "insert_horizontal_force_half_N": acc["horizontal_force_half_N"],
                      "insert_force_error_estimate": acc["force_error_estimate"]})
-    return {"insert": table}, meta
+    return {"insert": pd.DataFrame(columns)}, meta
 
 
 def _rathole_loads(scene, sigma_eff, slices, inner_eff, inner_regions=None):
