@@ -559,7 +559,7 @@ def arc_parameters(ts, piece: InnerPiece, alpha, theta_w, s=1):
     return p, dp
 
 
-def by_runs(p, theta, *funcs):
+def _by_runs(p, theta, *funcs):
     """``f(theta)`` for each ``f`` of ``funcs``, ``theta`` the angles along arcs ``p`` (rows
     ``(z_c, x_c, R, theta_a)``; a row of ``theta`` a function of its ``theta_a``): once per run
     of arcs with one inner angle (bit for bit: a line piece's) where that saves work. The

@@ -104,7 +104,7 @@ def test_grid_evaluations_equal_the_arc_by_arc_ones(case, kw):
 ])
 def test_angles_once_per_run_of_arcs_are_every_arcs_angles(case, kw):
     # sin and cos of the angles along the arcs are taken once per run of arcs with one inner
-    # angle (psarc.annular_arcs.by_runs: a line piece's arcs share theirs): bit for bit what
+    # angle (psarc.annular_arcs._by_runs: a line piece's arcs share theirs): bit for bit what
     # each arc gives on its own, on the scene's grid (pieces of both kinds, runs and single arcs)
     scene = psarc.build_scene(case, **kw)
     fam, t, ef = scene.family, scene.r, scene.eta_faces
