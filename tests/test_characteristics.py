@@ -205,3 +205,26 @@ def test_errors():
         psarc.solve("insert3d", method="accurate", n_modes=2, **INSERT)
     with pytest.raises(ValueError, match="method must be one of"):
         psarc.solve("insert3d", method="spectral", **INSERT)
+
+
+def test_cone_top_adds_modes_until_its_two_resolutions_agree():
+    # Started from 4 modes, the plain cone's spectral solution above the insert apex takes more
+    # until the wall stresses of its two resolutions agree to 1e-11; each round's coarser is the
+    # previous round's finer, which must be the plain cone's own solution at that resolution.
+    import dataclasses
+
+    from psarc.geometry import HOPPER, centred_family
+    from psarc.solvers.spectral import solve_nodes
+
+    scene = psarc.build_scene("insert3d")
+    top = C.ConeTop(scene, m=4)
+    assert top.m1 > 4 and top.m2 == top.m1 + max(4, top.m1 // 2)
+    w1, w2 = top.at_rows(np.array([1.0]), fine=False), top.at_rows(np.array([1.0]))
+    assert np.max(np.abs(w1 - w2)) <= 1e-11 * np.max(np.abs(w2))
+    fam, axis = scene.family, scene.family.pieces[0]
+    cone = centred_family(HOPPER, alpha_rad=fam.alpha, beta_rad=scene.beta, state=scene.state,
+                          axisymmetric=True)
+    sc = dataclasses.replace(scene, case="cone3d", family=cone,
+                             r=scene.r[top.rows] - axis.shift)
+    for nodes, m in ((top.coarse, top.m1), (top.fine, top.m2)):
+        assert np.array_equal(nodes, solve_nodes(sc, m))

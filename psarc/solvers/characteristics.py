@@ -87,10 +87,11 @@ class ConeTop:
         labels = (rows if rows.size and rows[-1] == axis.t_lo
                   else np.concatenate([rows, [axis.t_lo]])) - axis.shift
         sc = dataclasses.replace(scene, case="cone3d", family=cone, r=labels)
-        self._interp = interpolate_even
+        self._interp, self.fine = interpolate_even, None
         while True:   # more modes until the two resolutions agree (steep cones need them)
-            self.m1, self.m2 = m, m + max(4, m // 2)
-            self.coarse, self.fine = solve_nodes(sc, self.m1), solve_nodes(sc, self.m2)
+            self.m1, self.m2 = m, m + max(4, m // 2)   # the coarser: the last round's finer
+            self.coarse = solve_nodes(sc, self.m1) if self.fine is None else self.fine
+            self.fine = solve_nodes(sc, self.m2)
             w1, w2 = self.at_rows(np.array([1.0]), fine=False), self.at_rows(np.array([1.0]))
             if np.max(np.abs(w1 - w2)) <= 1e-11 * np.max(np.abs(w2)) or m >= 96:
                 break
