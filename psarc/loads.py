@@ -114,8 +114,11 @@ def insert_stresses(sigma_R_eff, sigma_theta_eff, contact_rad, T=0.0):
     sigma_n, tau : ndarray
         Normal and shear stress on the surface (real, not effective). [Pa]
     """
-    c, s = np.cos(contact_rad), np.sin(contact_rad)
     sr, st = np.asarray(sigma_R_eff, float), np.asarray(sigma_theta_eff, float)
+    return _stresses(sr, st, np.cos(contact_rad), np.sin(contact_rad), T)
+
+
+def _stresses(sr, st, c, s, T):   # insert_stresses from cos(psi) and sin(psi)
     return st * c * c + sr * s * s - T, (st - sr) * s * c
 
 
@@ -154,7 +157,8 @@ def insert_surface(scene, t, sigma_R_eff, contacts=None) -> dict:
     sigma_R_eff : array_like
         Effective radial stress at the insert, per label. [Pa]
     contacts : dict, optional
-        The contact points of the labels ``t``, if already computed (:func:`_contacts`).
+        The contact points of the labels ``t``, if already computed (:func:`_contacts`), with
+        ``cos(psi), sin(psi)`` as ``cos_sin`` if those are too.
 
     Returns
     -------
@@ -165,7 +169,9 @@ def insert_surface(scene, t, sigma_R_eff, contacts=None) -> dict:
     c = _contacts(scene, t) if contacts is None else contacts
     a_i = c["a_i"]
     sr = np.asarray(sigma_R_eff, dtype=float)
-    sig_n, tau = insert_stresses(sr, scene.k_ratio * sr, c["psi_rad"], scene.T)
+    trig = c.get("cos_sin")   # cos(psi) and sin(psi), if the contacts have them
+    sig_n, tau = (insert_stresses(sr, scene.k_ratio * sr, c["psi_rad"], scene.T) if trig is None
+                  else _stresses(sr, scene.k_ratio * sr, *trig, scene.T))
     return {"l_m": c["l_m"], "z_m": c["z_m"], "x_m": c["x_m"],
             "psi_rad": c["psi_rad"], "sigma_n_Pa": sig_n, "tau_Pa": tau,
             "p_v_Pa": sig_n * math.sin(a_i) + tau * math.cos(a_i),
@@ -258,15 +264,17 @@ def insert_forces_accurate(scene, inner_regions) -> dict:
             a, b = cuts[:-1][sub, None], cuts[1:][sub, None]
             xq = 0.5 * (b - a) * xg[None, :] + 0.5 * (a + b)
             tq = reg.label(xq.ravel())
-            dt_dx = np.ones_like(tq) if reg.t_sing is None else tq - reg.t_sing
-            wgt = (0.5 * (b - a) * wg[None, :]).ravel() * dt_dx * dl_dt
+            wgt = (0.5 * (b - a) * wg[None, :]).ravel()
+            wgt = (wgt if reg.t_sing is None else wgt * (tq - reg.t_sing)) * dl_dt
             quadrature.append([i, xq, tq, wgt, reg.label(cuts[:-1][sub])])
     # the contact points of all the quadrature points in one evaluation (element-wise: the
     # same values as one set at a time), then each set's own
     every = _contacts(scene, np.concatenate([q[2] for q in quadrature]))
+    trig = np.cos(every["psi_rad"]), np.sin(every["psi_rad"])   # for both levels
     start = np.cumsum([0] + [q[2].size for q in quadrature])
     for q, lo, hi in zip(quadrature, start[:-1], start[1:], strict=True):
         q[2] = {k: v if k == "a_i" else v[lo:hi] for k, v in every.items()}
+        q[2]["cos_sin"] = (trig[0][lo:hi], trig[1][lo:hi])
         q[3] = q[3] * q[2]["z_m"]
     results = []
     for level in (1, 2):   # 1: the coarse interpolants, 2: the fine ones
