@@ -570,7 +570,7 @@ def _by_runs(p, theta, *funcs):
         new[0] = True
         np.not_equal(th_a[1:].view(np.int64), th_a[:-1].view(np.int64), out=new[1:])
         starts = np.flatnonzero(new)
-        if 2 * starts.size <= th_a.size:
+        if 4 * starts.size <= 3 * th_a.size:
             runs = np.diff(np.concatenate((starts, [th_a.size])))
             return tuple(np.repeat(f(theta[starts]), runs, axis=0) for f in funcs)
     return tuple(f(theta) for f in funcs)

@@ -301,12 +301,45 @@ def courant_integral(family, r_hi, r_lo, r_singular, eta_faces, k_ratio, n_sampl
     cum : ndarray
         ``int c(r) dr`` from ``r_hi`` to each sample. [-]
     """
+    return courant_integrals(family, [(r_hi, r_lo, r_singular)], eta_faces, k_ratio, n_samples)[0]
+
+
+def courant_integrals(family, spans, eta_faces, k_ratio, n_samples=120):
+    """:func:`courant_integral` of several pieces at once: their samples in one evaluation of
+    the family's coefficients (row by row: the same values as one piece at a time).
+
+    Parameters
+    ----------
+    family : psarc.annular.AnnularFamily
+        An annular arc family.
+    spans : sequence of tuple
+        ``(r_hi, r_lo, r_singular)`` of each piece (:func:`courant_integral`). [m]
+    eta_faces : ndarray
+        Cell faces across the arc. [-]
+    k_ratio : float
+        ``sigma_theta' / sigma_R'``. [-]
+    n_samples : int
+        Samples of the Courant number per unit step along each piece. [-]
+
+    Returns
+    -------
+    list of tuple
+        ``(samples, cum)`` of each piece, as :func:`courant_integral` returns them.
+    """
     t = np.linspace(0.0, 1.0, n_samples)
-    d_hi, d_lo = r_hi - r_singular, r_lo - r_singular
-    samples = r_singular + d_hi * (d_lo / d_hi) ** t
-    c = unit_courant(family, samples, eta_faces, k_ratio)
-    cum = np.concatenate([[0.0], np.cumsum(0.5 * (c[1:] + c[:-1]) * (samples[:-1] - samples[1:]))])
-    return samples, cum
+    every = []
+    for r_hi, r_lo, r_singular in spans:
+        d_hi, d_lo = r_hi - r_singular, r_lo - r_singular
+        every.append(r_singular + d_hi * (d_lo / d_hi) ** t)
+    if not every:
+        return []
+    c_all = unit_courant(family, np.concatenate(every), eta_faces, k_ratio)
+    out = []
+    for i, samples in enumerate(every):
+        c = c_all[i * n_samples:(i + 1) * n_samples]
+        out.append((samples, np.concatenate(
+            [[0.0], np.cumsum(0.5 * (c[1:] + c[:-1]) * (samples[:-1] - samples[1:]))])))
+    return out
 
 
 def split_integral(samples, cum, r_hi, r_lo, n_steps=None, courant=0.8):
@@ -383,9 +416,9 @@ def family_grid(family, eta_faces, k_ratio, n_arcs=None, axis_grid=None,
     pieces = family.pieces
     sing = singular_labels or [0.0] * len(pieces)
     given = axis_grid is not None and n_arcs is None   # the first piece's labels, its steps
-    integrals = [None if i == 0 and given else
-                 courant_integral(family, p.t_hi, p.t_lo, ts, eta_faces, k_ratio)
-                 for i, (p, ts) in enumerate(zip(pieces, sing, strict=True))]
+    sampled = iter(courant_integrals(family, [(p.t_hi, p.t_lo, ts) for i, (p, ts) in enumerate(
+        zip(pieces, sing, strict=True)) if not (i == 0 and given)], eta_faces, k_ratio))
+    integrals = [None if i == 0 and given else next(sampled) for i in range(len(pieces))]
     auto = [len(axis_grid) - 1 if item is None else
             max(MIN_PIECE_STEPS, math.ceil(item[1][-1] / 0.8)) for item in integrals]
     n_cells = eta_faces.size - 1

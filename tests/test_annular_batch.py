@@ -121,3 +121,20 @@ def test_angles_once_per_run_of_arcs_are_every_arcs_angles(case, kw):
         for got, one in ((A[i], Ai), (B[i], Bi), (z[i], zi), (x[i], xi), (z_eta[i], ze),
                          (x_eta[i], xe), (area[i], Ai)):
             assert np.array_equal(got.view(np.int64), one.view(np.int64))
+
+
+def test_courant_integrals_of_all_pieces_at_once_are_each_pieces_own():
+    # psarc.grid.courant_integrals samples every piece in one evaluation of the coefficients:
+    # bit for bit each piece's psarc.grid.courant_integral (each on a family of its own)
+    from psarc.grid import courant_integral, courant_integrals
+
+    def fresh():
+        return psarc.build_scene("insert3d", state="active")
+
+    scene = fresh()
+    spans = [(p.t_hi, p.t_lo, 0.0) for p in scene.family.pieces]
+    together = courant_integrals(fresh().family, spans, scene.eta_faces, scene.k_ratio)
+    for span, (samples, cum) in zip(spans, together, strict=True):
+        own = courant_integral(fresh().family, *span, scene.eta_faces, scene.k_ratio)
+        assert np.array_equal(samples, own[0]) and np.array_equal(cum, own[1])
+        assert cum[-1] > 0.0
