@@ -191,9 +191,9 @@ class _JumpCoefficients:
                            family.flux_coefficient_2d(r, eta_faces, k_ratio)[0].tolist())
         st, b_hat = self.shared
         piece = family.pieces[0]
-        with np.errstate(all="ignore"):
-            r_w, R, _, _ = line_radius(t, piece, family.alpha, family.theta_w, family.s)
-            zc = float(r_w * math.sin(family.alpha) - R * math.sin(family.theta_w))
+        # (under jump_grid's numpy.errstate(all="ignore"): inf or NaN radii where det vanishes)
+        r_w, R, _, _ = line_radius(t, piece, family.alpha, family.theta_w, family.s)
+        zc = float(r_w * math.sin(family.alpha) - R * math.sin(family.theta_w))
         R = float(R)
         if not (R > 0.0 and math.isfinite(R) and math.isfinite(zc)):
             p, _ = family.arcs(r)   # raises the family's refusal of this arc
@@ -251,17 +251,18 @@ def jump_grid(family, eta_faces, k_ratio, r_o, n_arcs=None):
     # the narrowest cells of the equal-time faces vanish first towards the outlet edge
     check_normal_cells(family, eta_faces, [t[0], r_end], [r_end], [t[0]], t[0], r_end)
     coefficients = _JumpCoefficients(family, eta_faces, k_ratio)
-    for i in range(n):
-        A, B = coefficients(t[-1], i, i == 0)
-        step = A / -B
-        if not step > 0.0:
-            raise ValueError(
-                f"the rat hole's characteristics must move towards the wall (B < 0) on every "
-                f"arc; got B={B:.3g} m on face {i + 1} of the arc t={t[-1]:.6g} m")
-        t.append(t[-1] - step)
-        if t[-1] <= r_end:   # no arrival: the corner characteristic leaves through the last
-            t = t[:1]        # arc, the wall sees no jump; equidistributed steps from the top
-            break
+    with np.errstate(all="ignore"):   # the closed form's radii: not finite (refused) at det = 0
+        for i in range(n):
+            A, B = coefficients(t[-1], i, i == 0)
+            step = A / -B
+            if not step > 0.0:
+                raise ValueError(
+                    f"the rat hole's characteristics must move towards the wall (B < 0) on "
+                    f"every arc; got B={B:.3g} m on face {i + 1} of the arc t={t[-1]:.6g} m")
+            t.append(t[-1] - step)
+            if t[-1] <= r_end:   # no arrival: the corner characteristic leaves through the last
+                t = t[:1]        # arc, the wall sees no jump; equidistributed steps from the top
+                break
     n = len(t) - 1
     samples, cum = courant_integral(family, t[-1], r_end, r_o, eta_faces, k_ratio)
     auto = n + max(MIN_PIECE_STEPS, math.ceil(float(cum[-1]) / 0.8))
