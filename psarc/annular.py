@@ -274,7 +274,7 @@ class AnnularFamily:
 
     def _trig(self, r, eta):   # the arcs of r, and sin, cos of theta at eta
         p, dp = self.arcs(r)
-        return p, dp, *_by_runs(p, self._theta(p, eta), np.sin, np.cos)
+        return p, dp, *_by_runs(p, eta, self._theta(p, eta), np.sin, np.cos)
 
     def r_derivatives(self, r, eta):
         """Derivatives of the position along the march label at fixed ``eta``.
@@ -397,7 +397,7 @@ class AnnularFamily:
         docs/theory-insert.md I-5.
         """
         p, _ = self.arcs(r)
-        (st,) = _by_runs(p, self._theta(p, eta_faces), np.sin)
+        (st,) = _by_runs(p, eta_faces, self._theta(p, eta_faces), np.sin)
         z = _along(r, p[..., 0]) + _along(r, p[..., 2]) * st
         return np.diff(0.5 * z * z, axis=-1)
 

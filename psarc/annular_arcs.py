@@ -559,13 +559,12 @@ def arc_parameters(ts, piece: InnerPiece, alpha, theta_w, s=1):
     return p, dp
 
 
-def _by_runs(p, theta, *funcs):
-    """``f(theta)`` for each ``f`` of ``funcs``, ``theta`` the angles along arcs ``p`` (rows
-    ``(z_c, x_c, R, theta_a)``; a row of ``theta`` a function of its ``theta_a``): once per run
-    of arcs with one inner angle (bit for bit: a line piece's) where that saves work. The
-    same values."""
+def _by_runs(p, eta, theta, *funcs):
+    """``f(theta)`` for each ``f`` of ``funcs``, ``theta`` the angles at the positions ``eta``
+    (one set for all) along arcs ``p`` (rows ``(z_c, x_c, R, theta_a)``): once per run of arcs
+    with one inner angle (bit for bit: a line piece's) where that saves work. The same values."""
     th_a = p[..., 3]
-    if th_a.ndim == 1 and np.ndim(theta) == 2 and np.size(theta) >= 2048:
+    if th_a.ndim == 1 and np.ndim(eta) == 1 and np.ndim(theta) == 2 and np.size(theta) >= 2048:
         new = np.empty(th_a.size, dtype=bool)
         new[0] = True
         np.not_equal(th_a[1:].view(np.int64), th_a[:-1].view(np.int64), out=new[1:])
