@@ -559,6 +559,22 @@ def arc_parameters(ts, piece: InnerPiece, alpha, theta_w, s=1):
     return p, dp
 
 
+def _by_runs(p, eta, theta, *funcs):
+    """``f(theta)`` for each ``f`` of ``funcs``, ``theta`` the angles at the positions ``eta``
+    (one set for all) along arcs ``p`` (rows ``(z_c, x_c, R, theta_a)``): once per run of arcs
+    with one inner angle (bit for bit: a line piece's) where that saves work. The same values."""
+    th_a = p[..., 3]
+    if th_a.ndim == 1 and np.ndim(eta) == 1 and np.ndim(theta) == 2 and np.size(theta) >= 2048:
+        new = np.empty(th_a.size, dtype=bool)
+        new[0] = True
+        np.not_equal(th_a[1:].view(np.int64), th_a[:-1].view(np.int64), out=new[1:])
+        starts = np.flatnonzero(new)
+        if 4 * starts.size <= 3 * th_a.size:
+            runs = np.diff(np.concatenate((starts, [th_a.size])))
+            return tuple(np.repeat(f(theta[starts]), runs, axis=0) for f in funcs)
+    return tuple(f(theta) for f in funcs)
+
+
 class ArcCache:
     """The solved arcs of a family, cached on it: sorted labels with their ``p, dp`` rows (the
     closed form, :func:`arc_parameters`) and a dict of the arcs solved one at a time (by

@@ -41,8 +41,8 @@ def _piece_index(fam, t):
 
 def _insert_rows(scene):
     """Arcs whose inner end lies on the insert (apex zone and insert pieces)."""
-    names = np.array([p.name for p in scene.family.pieces])
-    return np.isin(names[_piece_index(scene.family, scene.r)], INSERT_PIECES)
+    on = np.array([p.name in INSERT_PIECES for p in scene.family.pieces])
+    return on[_piece_index(scene.family, scene.r)]
 
 
 def _inner_ends(fam, t):
@@ -114,8 +114,11 @@ def insert_stresses(sigma_R_eff, sigma_theta_eff, contact_rad, T=0.0):
     sigma_n, tau : ndarray
         Normal and shear stress on the surface (real, not effective). [Pa]
     """
-    c, s = np.cos(contact_rad), np.sin(contact_rad)
     sr, st = np.asarray(sigma_R_eff, float), np.asarray(sigma_theta_eff, float)
+    return _stresses(sr, st, np.cos(contact_rad), np.sin(contact_rad), T)
+
+
+def _stresses(sr, st, c, s, T):   # insert_stresses from cos(psi) and sin(psi)
     return st * c * c + sr * s * s - T, (st - sr) * s * c
 
 
@@ -154,7 +157,8 @@ def insert_surface(scene, t, sigma_R_eff, contacts=None) -> dict:
     sigma_R_eff : array_like
         Effective radial stress at the insert, per label. [Pa]
     contacts : dict, optional
-        The contact points of the labels ``t``, if already computed (:func:`_contacts`).
+        The contact points of the labels ``t``, if already computed (:func:`_contacts`), with
+        ``cos(psi), sin(psi)`` as ``cos_sin`` if those are too.
 
     Returns
     -------
@@ -165,7 +169,9 @@ def insert_surface(scene, t, sigma_R_eff, contacts=None) -> dict:
     c = _contacts(scene, t) if contacts is None else contacts
     a_i = c["a_i"]
     sr = np.asarray(sigma_R_eff, dtype=float)
-    sig_n, tau = insert_stresses(sr, scene.k_ratio * sr, c["psi_rad"], scene.T)
+    trig = c.get("cos_sin")   # cos(psi) and sin(psi), if the contacts have them
+    sig_n, tau = (insert_stresses(sr, scene.k_ratio * sr, c["psi_rad"], scene.T) if trig is None
+                  else _stresses(sr, scene.k_ratio * sr, *trig, scene.T))
     return {"l_m": c["l_m"], "z_m": c["z_m"], "x_m": c["x_m"],
             "psi_rad": c["psi_rad"], "sigma_n_Pa": sig_n, "tau_Pa": tau,
             "p_v_Pa": sig_n * math.sin(a_i) + tau * math.cos(a_i),
@@ -258,15 +264,17 @@ def insert_forces_accurate(scene, inner_regions) -> dict:
             a, b = cuts[:-1][sub, None], cuts[1:][sub, None]
             xq = 0.5 * (b - a) * xg[None, :] + 0.5 * (a + b)
             tq = reg.label(xq.ravel())
-            dt_dx = np.ones_like(tq) if reg.t_sing is None else tq - reg.t_sing
-            wgt = (0.5 * (b - a) * wg[None, :]).ravel() * dt_dx * dl_dt
+            wgt = (0.5 * (b - a) * wg[None, :]).ravel()
+            wgt = (wgt if reg.t_sing is None else wgt * (tq - reg.t_sing)) * dl_dt
             quadrature.append([i, xq, tq, wgt, reg.label(cuts[:-1][sub])])
     # the contact points of all the quadrature points in one evaluation (element-wise: the
     # same values as one set at a time), then each set's own
     every = _contacts(scene, np.concatenate([q[2] for q in quadrature]))
+    trig = np.cos(every["psi_rad"]), np.sin(every["psi_rad"])   # for both levels
     start = np.cumsum([0] + [q[2].size for q in quadrature])
     for q, lo, hi in zip(quadrature, start[:-1], start[1:], strict=True):
         q[2] = {k: v if k == "a_i" else v[lo:hi] for k, v in every.items()}
+        q[2]["cos_sin"] = (trig[0][lo:hi], trig[1][lo:hi])
         q[3] = q[3] * q[2]["z_m"]
     results = []
     for level in (1, 2):   # 1: the coarse interpolants, 2: the fine ones
@@ -325,6 +333,11 @@ def insert_table(scene, sigma_eff, slices, inner_eff=None) -> pd.DataFrame:
     pandas.DataFrame
         The columns above; stresses in Pa, forces in N (whole vessel).
     """
+    return pd.DataFrame(_insert_columns(scene, sigma_eff, slices, inner_eff))
+
+
+def _insert_columns(scene, sigma_eff, slices, inner_eff):
+    """The columns of :func:`insert_table`, a dict of arrays."""
     rows = np.nonzero(_insert_rows(scene))[0]
     t = scene.r[rows]
     sr = sigma_eff[rows, 0] if inner_eff is None else np.asarray(inner_eff, float)[rows]
@@ -333,6 +346,7 @@ def insert_table(scene, sigma_eff, slices, inner_eff=None) -> pd.DataFrame:
     l, zq, xq, psi = surf["l_m"], surf["z_m"], surf["x_m"], surf["psi_rad"]
     sig_n, tau, pv, ph = surf["sigma_n_Pa"], surf["tau_Pa"], surf["p_v_Pa"], surf["p_h_Pa"]
     fam = scene.family
+    names = [p.name for p in fam.pieces]
     # Cumulative vertical force: effective boundary flux of each step on the insert, minus the
     # isotropic part T over the projected area of the contact strip (docs/theory-insert.md I-7).
     if slices is not None:
@@ -345,16 +359,16 @@ def insert_table(scene, sigma_eff, slices, inner_eff=None) -> pd.DataFrame:
         vf = scene.vessel_factor * np.concatenate(
             [[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(l))]
         )
-    return pd.DataFrame({
+    return {
         "arc": rows, "l_m": l, "z_m": zq, "x_m": xq,
-        "piece": [fam.pieces[j].name for j in _piece_index(fam, t)],
+        "piece": [names[j] for j in _piece_index(fam, t).tolist()],
         "contact_deg": np.degrees(psi),
         "sigma_R_Pa": sr - scene.T, "sigma_theta_Pa": st - scene.T,
         "sigma_n_Pa": sig_n, "tau_Pa": tau,
         "mobilised_friction_deg": np.degrees(np.arctan2(tau, sig_n + scene.T)),
         "p_vertical_Pa": pv, "p_horizontal_Pa": ph,
         "vertical_force_N": vf,
-    })
+    }
 
 
 def insert_forces(table: pd.DataFrame, vessel_factor: float = 2.0 * math.pi) -> dict:
@@ -369,8 +383,8 @@ def insert_forces(table: pd.DataFrame, vessel_factor: float = 2.0 * math.pi) -> 
 
     Parameters
     ----------
-    table : pandas.DataFrame
-        :func:`insert_table`.
+    table : pandas.DataFrame or dict of array_like
+        :func:`insert_table` (or its columns).
     vessel_factor : float
         From one radian to the whole vessel, ``2 pi``. [-]
 
@@ -379,10 +393,10 @@ def insert_forces(table: pd.DataFrame, vessel_factor: float = 2.0 * math.pi) -> 
     dict
         The forces above. [N]
     """
-    l, z = table["l_m"].to_numpy(), table["z_m"].to_numpy()
-    pv, ph = table["p_vertical_Pa"].to_numpy(), table["p_horizontal_Pa"].to_numpy()
+    l, z, pv, ph, vf = (np.asarray(table[k], dtype=float) for k in (
+        "l_m", "z_m", "p_vertical_Pa", "p_horizontal_Pa", "vertical_force_N"))
     return {
-        "vertical_force_N": float(table["vertical_force_N"].iloc[-1]),
+        "vertical_force_N": float(vf[-1]),
         "vertical_force_trapz_N": float(vessel_factor * np.trapezoid(pv * z, l)),
         "horizontal_force_net_N": 0.0,
         "horizontal_force_half_N": float(2.0 * np.trapezoid(ph * z, l)),
@@ -442,8 +456,8 @@ def insert_summary(scene, table, slices) -> dict:
     ----------
     scene : psarc.scene.Scene
         An insert3d scene.
-    table : pandas.DataFrame
-        :func:`insert_table`.
+    table : pandas.DataFrame or dict of array_like
+        :func:`insert_table` (or its columns).
     slices : pandas.DataFrame or None
         The explicit march's slice table.
 
@@ -631,15 +645,15 @@ def stability_index(s1, s2, s3, J_mc: float, T: float):
 
 # ---- the tables of a scene's inner surface ----------------------------------------------------
 def _insert_loads(scene, sigma_eff, slices, inner_eff, inner_regions=None):
-    table = insert_table(scene, sigma_eff, slices, inner_eff=inner_eff)
-    meta = insert_summary(scene, table, slices)
+    columns = _insert_columns(scene, sigma_eff, slices, inner_eff)   # one table, built once
+    meta = insert_summary(scene, columns, slices)
     if inner_regions is not None:   # accurate: integrate the solver's interpolants
         acc = insert_forces_accurate(scene, inner_regions)
-        table["vertical_force_N"] = acc["cumulative_N"]
+        columns["vertical_force_N"] = acc["cumulative_N"]
         meta.update({"insert_vertical_force_N": acc["vertical_force_N"],
                      "insert_horizontal_force_half_N": acc["horizontal_force_half_N"],
                      "insert_force_error_estimate": acc["force_error_estimate"]})
-    return {"insert": table}, meta
+    return {"insert": pd.DataFrame(columns)}, meta
 
 
 def _rathole_loads(scene, sigma_eff, slices, inner_eff, inner_regions=None):
