@@ -465,9 +465,8 @@ def solve_characteristics(scene, n_modes: int | None = None, inner_sigma=None, e
     stresses between the two resolutions, relative to the largest wall stress, and at least
     ``2 RTOL``, the integration error, which the two resolutions share),
     ``local_error_estimate`` (the same difference at each label relative to that label's own
-    stress, or the scene's stress scale where it is smaller), ``field_error_estimate``
-    (the field
-    interpolant against characteristics traced midway between its nodes, on both diagonals of
+    stress, or the scene's stress scale where it is smaller), ``field_error_estimate`` (the
+    field interpolant against characteristics traced midway between its nodes, on both diagonals of
     each region, within the range of ``eta_out``: where it errs most; relative to the largest
     wall stress), ``n_evals``, ``n_regions`` (smooth regions after the adaptive halving) and
     ``inner_regions``: ``(region, coarse, fine)`` per region with traced inner-end stresses
