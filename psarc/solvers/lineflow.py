@@ -63,6 +63,8 @@ FIRST_TIME, FIRST_MAX = 4.0, 4
 #: There, a characteristic's first panel ends where it comes within ``NEAR`` of the zero (where
 #: it sweeps across the arcs fastest, the rest split as above). [-]
 NEAR = 0.1
+#: Panels evaluated at once (their arrays stay in the processor's cache). [-]
+BLOCK = 640
 #: Rounds of panel halving before a characteristic is handed to DOP853. [-]
 MAX_ROUNDS = 30
 #: Samples of ``F`` on [0, 1] for its zeros. [-]
@@ -439,6 +441,24 @@ def _eta(fl, v, sgn):
     return out
 
 
+def _panels(fl, x, C, w, T, ch, a, b, u0, v0, sgn):
+    """``dL``, the panels' ``J`` sums and the error estimates of ``L`` and ``J`` of the panels
+    ``[a, b]`` of the characteristics ``ch`` (one block of :func:`_quadrature`'s)."""
+    hw = 0.5 * (b - a)
+    s = (a + hw)[:, None] + hw[:, None] * x[None, :]     # time from the start
+    sg = sgn[ch, None] * np.ones(x.size)
+    eta = _eta(fl, fl.advance(v0[ch, None], s), sg)
+    p, q = fl.integrands(u0[ch, None] + fl.d * s, eta)
+    Lloc = (p @ C.T) * hw[:, None]
+    dL = Lloc[:, -1]
+    with np.errstate(over="ignore", invalid="ignore"):
+        gq = q * np.exp(Lloc - dL[:, None])
+    bJ = (gq @ w) * hw
+    eL = np.abs(p @ T).sum(axis=1) * hw
+    eJ = np.abs(gq @ T).sum(axis=1) * hw
+    return dL, bJ, eL, eJ
+
+
 def _quadrature(fl, idx, u0, v0, span, sgn, rtol, j_scale, count, ok):
     """``L_1 = int p du`` and ``int q exp(L - L_1) du`` of the characteristics ``idx`` on
     adaptive panels in the time (the unconverged ones cleared in ``ok``)."""
@@ -471,18 +491,9 @@ def _quadrature(fl, idx, u0, v0, span, sgn, rtol, j_scale, count, ok):
         if ch.size == 0:
             break
         count()
-        hw = 0.5 * (b - a)
-        s = (a + hw)[:, None] + hw[:, None] * x[None, :]     # time from the start
-        sg = sgn[ch, None] * np.ones(x.size)
-        eta = _eta(fl, fl.advance(v0[ch, None], s), sg)
-        p, q = fl.integrands(u0[ch, None] + fl.d * s, eta)
-        Lloc = (p @ C.T) * hw[:, None]
-        dL = Lloc[:, -1]
-        with np.errstate(over="ignore", invalid="ignore"):
-            gq = q * np.exp(Lloc - dL[:, None])
-        bJ = (gq @ w) * hw
-        eL = np.abs(p @ T).sum(axis=1) * hw
-        eJ = np.abs(gq @ T).sum(axis=1) * hw
+        dL, bJ, eL, eJ = (np.concatenate(v) for v in zip(*(
+            _panels(fl, x, C, w, T, ch[k:k + BLOCK], a[k:k + BLOCK], b[k:k + BLOCK], u0, v0, sgn)
+            for k in range(0, ch.size, BLOCK)), strict=True))
         good = (eL <= SAFETY * rtol) & (eJ <= SAFETY * rtol * (j_scale + np.abs(bJ)))
         bad = ~np.isfinite(dL) | ~np.isfinite(bJ)
         if bad.any():
