@@ -46,6 +46,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.polynomial import Chebyshev
 from numpy.polynomial import chebyshev as _cheb
+from scipy.fft import dct
 from scipy.optimize import brentq
 
 from .piecewise import branch, time_pieces
@@ -185,8 +186,12 @@ def _fit(f, lo, hi, degrees, scale=0.0):
         vals = f(x)
         if not np.all(np.isfinite(vals)):
             return None
-        fit = Chebyshev.fit(x, vals, deg, domain=[lo, hi])
-        coef = np.abs(fit.coef)
+        # interpolation at the points (Chebyshev.fit's, in a DCT-II): T_k(-cos a) = (-1)^k cos(k a)
+        c = dct(vals, type=2) / n
+        c[0] *= 0.5
+        c[1::2] *= -1.0
+        fit = Chebyshev(c, domain=[lo, hi])
+        coef = np.abs(c)
         if np.max(coef[-4:]) <= 1e-13 * max(float(np.max(coef)), scale):
             return fit
     return None

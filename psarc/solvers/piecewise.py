@@ -66,6 +66,14 @@ class Branch:
 
 
 @functools.lru_cache(maxsize=4)
+def _nodes(n):
+    """The ``n`` Chebyshev points of the first kind on [-1, 1] (descending) and the matrix from
+    values there to Chebyshev coefficients."""
+    xk = np.cos((2 * np.arange(n) + 1) * np.pi / (2 * n))
+    return xk, np.linalg.inv(_cheb.chebvander(xk, n - 1))
+
+
+@functools.lru_cache(maxsize=4)
 def _monomials(n):
     """Row ``k``: the monomial coefficients of the Chebyshev polynomial ``T_k`` (``n`` rows)."""
     mono = np.zeros((n, n))
@@ -95,8 +103,7 @@ def piecewise(f, lo, hi, start, tol):
     Branch or None
     """
     n = BRANCH_DEGREE + 1
-    xk = np.cos((2 * np.arange(n) + 1) * np.pi / (2 * n))
-    V = np.linalg.inv(_cheb.chebvander(xk, n - 1))
+    xk, V = _nodes(n)
     a = np.linspace(lo, hi, start + 1)
     a, b = a[:-1], a[1:]
     done = []   # (start, end, Chebyshev coefficients)
@@ -146,10 +153,10 @@ def branch(fl, sgn, lo, hi, start=32):
 
 
 def time_pieces(fl):
-    """``H`` and the fit of flow ``fl`` (their domain [0, 1]) on ``TIME_PIECES`` (doubled up to
-    eight times) equal pieces of degree ``TIME_DEGREE``, or their Chebyshev series in one array
-    where the pieces' last two Chebyshev coefficients do not fall within ``TIME_TOL`` of each
-    function's largest value.
+    """``H`` and the fit of flow ``fl`` (their domain [0, 1]) on ``TIME_PIECES`` or, if more, as
+    many as the fit's degree (doubled up to eight times) equal pieces of degree ``TIME_DEGREE``,
+    or their Chebyshev series in one array where the pieces' last two Chebyshev coefficients do
+    not fall within ``TIME_TOL`` of each function's largest value (on the first pieces' points).
 
     Parameters
     ----------
@@ -167,13 +174,13 @@ def time_pieces(fl):
     def series(e):
         return _cheb.chebval(2.0 * e - 1.0, both)
     n = TIME_DEGREE + 1
-    xk = np.cos((2 * np.arange(n) + 1) * np.pi / (2 * n))
-    V = np.linalg.inv(_cheb.chebvander(xk, n - 1))
-    size = np.max(np.abs(series(np.linspace(0.0, 1.0, 257))), axis=1)
-    m = TIME_PIECES
+    xk, V = _nodes(n)
+    m, size = max(TIME_PIECES, fl.fit.coef.size - 1), None
     for _ in range(4):
         a = np.arange(m) / m
         vals = series((a[:, None] + (0.5 + 0.5 * xk) / m).ravel())    # (2, m n)
+        if size is None:    # each function's largest value, on the first pieces' points
+            size = np.max(np.abs(vals), axis=1)
         coef = vals.reshape(2, m, n) @ V.T      # (2, m, n) Chebyshev coefficients
         if np.all(np.isfinite(coef)) and np.all(
                 np.max(np.abs(coef[..., -2:]), axis=(1, 2)) <= TIME_TOL * size):
