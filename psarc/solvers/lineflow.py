@@ -434,11 +434,18 @@ def trace_u(fl, u0, eta0, lnG0, J0, rtol, j_scale, count, u1=None):
 
 
 def _eta(fl, v, sgn):
-    """``eta`` at the coordinates ``v`` (rows of ``sgn``'s sides). [-]"""
+    """``eta`` at the coordinates ``v`` (of ``sgn``'s sides, or, ``v`` of two dimensions, of
+    its rows', ascending). [-]"""
     if len(fl.branches) == 1:
         b = next(iter(fl.branches.values()))
         return b.eta(np.clip(v, b.lo, b.hi))
     out = np.empty(v.shape)
+    if v.ndim == 2:   # the rows of the side below the zero, then those above
+        r = np.searchsorted(sgn, 0.0)
+        for sg, m in ((-1.0, slice(0, r)), (1.0, slice(r, None))):
+            b = fl.branches[sg]
+            out[m] = b.eta(np.clip(v[m], b.lo, b.hi))
+        return out
     for sg, b in fl.branches.items():
         m = sgn == sg
         if m.any():
@@ -451,8 +458,7 @@ def _panels(fl, x, C, w, T, ch, a, b, u0, v0, sgn):
     ``[a, b]`` of the characteristics ``ch`` (one block of :func:`_quadrature`'s)."""
     hw = 0.5 * (b - a)
     s = (a + hw)[:, None] + hw[:, None] * x[None, :]     # time from the start
-    sg = sgn[ch, None] * np.ones(x.size)
-    eta = _eta(fl, fl.advance(v0[ch, None], s), sg)
+    eta = _eta(fl, fl.advance(v0[ch, None], s), sgn[ch])
     p, q = fl.integrands(u0[ch, None] + fl.d * s, eta)
     Lloc = (p @ C.T) * hw[:, None]
     dL = Lloc[:, -1]
@@ -496,6 +502,9 @@ def _quadrature(fl, idx, u0, v0, span, sgn, rtol, j_scale, count, ok):
         if ch.size == 0:
             break
         count()
+        if len(fl.branches) == 2:    # each block's rows by side (for :func:`_eta`)
+            order = np.argsort(sgn[ch], kind="stable")
+            ch, a, b = ch[order], a[order], b[order]
         dL, bJ, eL, eJ = (np.concatenate(v) for v in zip(*(
             _panels(fl, x, C, w, T, ch[k:k + BLOCK], a[k:k + BLOCK], b[k:k + BLOCK], u0, v0, sgn)
             for k in range(0, ch.size, BLOCK)), strict=True))

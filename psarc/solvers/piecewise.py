@@ -15,6 +15,8 @@ from numpy.polynomial import chebyshev as _cheb
 
 #: Degree of the pieces of :class:`Branch`. [-]
 BRANCH_DEGREE = 8
+#: Most equal cells of the lookup of a :class:`Branch`'s pieces. [-]
+CELLS = 4096
 #: Points of the table of the coordinate that starts the inversion. [-]
 START_TABLE = 1025
 #: Degree and fewest equal pieces of the piecewise form of ``H`` and the fit. [-]
@@ -36,9 +38,18 @@ class Branch:
     edges: np.ndarray
 
     def __post_init__(self):
-        self.cols = [np.ascontiguousarray(c) for c in self.coef.T]
         self.lo, self.hi = float(self.edges[0]), float(self.edges[-1])
-        self.scale = 2.0 / np.diff(self.edges)
+        # a column per piece: its start, 2 / its width and its coefficients
+        self.table = np.vstack([self.edges[:-1], 2.0 / np.diff(self.edges), self.coef.T])
+        # the pieces halved from equal ones: the piece of each of m equal cells whose edges
+        # hold all the pieces' (None: more than CELLS needed)
+        self.cells, m, inner = None, 1, (self.edges[1:-1] - self.lo) / (self.hi - self.lo)
+        while m <= CELLS:
+            if np.all(np.abs(inner * m - np.round(inner * m)) <= 1e-9):
+                mid = self.lo + (self.hi - self.lo) * (np.arange(m) + 0.5) / m
+                self.cells = m / (self.hi - self.lo), np.searchsorted(self.edges[1:-1], mid)
+                break
+            m *= 2
 
     def eta(self, v):
         """The function (``eta``) at ``v`` (Horner's rule on each point's piece).
@@ -53,15 +64,21 @@ class Branch:
         numpy.ndarray
             ``eta``. [-]
         """
-        k = np.clip(np.searchsorted(self.edges, v, side="right") - 1, 0, self.coef.shape[0] - 1)
-        y = v - self.edges[k]
-        y *= self.scale[k]
+        if self.cells is None:
+            k = np.clip(np.searchsorted(self.edges, v, side="right") - 1, 0,
+                        self.coef.shape[0] - 1)
+        else:   # (NaN: cell 0)
+            scale, piece = self.cells
+            k = piece.take(np.fmin(np.fmax((v - self.lo) * scale, 0.0),
+                                   piece.size - 1.0).astype(np.intp))
+        t = self.table   # (gathers row by row: one array of all rows would leave the cache)
+        y = v - t[0].take(k)
+        y *= t[1].take(k)
         y -= 1.0    # the local variable in [-1, 1]
-        cols = self.cols
-        out = cols[0][k]
-        for col in cols[1:]:
+        out = t[2].take(k)
+        for col in t[3:]:
             out *= y
-            out += col[k]
+            out += col.take(k)
         return out
 
 
@@ -188,9 +205,8 @@ def time_pieces(fl):
         m *= 2
     else:
         return series
-    # monomials, highest first, column j of each function's table
-    mono = (coef @ _monomials(n))[..., ::-1]
-    cols = [[np.ascontiguousarray(mono[f, :, j]) for j in range(n)] for f in (0, 1)]
+    # monomials, highest first: row j of each function's table, a column per piece
+    mono = np.ascontiguousarray(np.swapaxes((coef @ _monomials(n))[..., ::-1], 1, 2))
 
     def pieces(e):
         x = e * m
@@ -199,11 +215,11 @@ def time_pieces(fl):
         y *= 2.0
         y -= 1.0
         out = []
-        for c in cols:
-            r = c[0][k]
+        for c in mono:
+            r = c[0].take(k)
             for col in c[1:]:
                 r *= y
-                r += col[k]
+                r += col.take(k)
             out.append(r)
         return out
     return pieces
