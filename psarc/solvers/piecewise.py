@@ -18,7 +18,7 @@ BRANCH_DEGREE = 8
 #: Most equal cells of the lookup of a :class:`Branch`'s pieces. [-]
 CELLS = 4096
 #: Points of the table of the coordinate that starts the inversion. [-]
-START_TABLE = 1025
+START_TABLE = 257
 #: Degree and fewest equal pieces of the piecewise form of ``H`` and the fit. [-]
 TIME_DEGREE, TIME_PIECES = 12, 32
 #: Tolerance of that form's last two Chebyshev coefficients, relative to the largest value of
@@ -183,7 +183,8 @@ def time_pieces(fl):
     Returns
     -------
     callable
-        ``eta -> (H, fit)``, each of the shape of ``eta``.
+        ``eta -> (H, fit)``: one array, ``H`` and the fit in turn, each of the shape of
+        ``eta``.
     """
     both = np.zeros((fl.H.coef.size, 2))
     both[:, 0], both[:fl.fit.coef.size, 1] = fl.H.coef, fl.fit.coef
@@ -205,8 +206,8 @@ def time_pieces(fl):
         m *= 2
     else:
         return series
-    # monomials, highest first: row j of each function's table, a column per piece
-    mono = np.ascontiguousarray(np.swapaxes((coef @ _monomials(n))[..., ::-1], 1, 2))
+    # monomials, highest first: table j holds the two functions' j-th, a column per piece
+    mono = np.ascontiguousarray(np.transpose((coef @ _monomials(n))[..., ::-1], (2, 0, 1)))
 
     def pieces(e):
         x = e * m
@@ -214,14 +215,11 @@ def time_pieces(fl):
         y = x - k
         y *= 2.0
         y -= 1.0
-        out = []
-        for c in mono:
-            r = c[0].take(k)
-            for col in c[1:]:
-                r *= y
-                r += col.take(k)
-            out.append(r)
-        return out
+        r = mono[0].take(k, axis=1)
+        for c in mono[1:]:
+            r *= y
+            r += c.take(k, axis=1)
+        return r
     return pieces
 
 
@@ -242,14 +240,30 @@ def _invert(fl, v, sgn, lo, hi):
             H, fit = both(e)
             with np.errstate(divide="ignore", invalid="ignore"):
                 return np.log(np.abs(dz)) + fl.slope * H - lv, 1.0 / dz + fl.slope * fit
-    # the start: interpolated in a table of the coordinate (monotone in eta; one per side)
+    # the start: cubic Hermite interpolation in a table of the coordinate and its derivative
+    # (monotone in eta; one per side)
     if (lo, hi) not in fl.tables:
         grid = lo + (hi - lo) * 0.5 * (1.0 - np.cos(np.linspace(0.0, np.pi, START_TABLE)[1:-1]))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            fl.tables[(lo, hi)] = grid, fl.coord(grid, sgn)
-    grid, key = fl.tables[(lo, hi)]
+        H, fit = both(grid)
+        if fl.zero is None:
+            key, dkey = H, fit
+        else:
+            dz = grid - fl.zero
+            with np.errstate(divide="ignore", invalid="ignore"):
+                key = np.abs(dz) * np.exp(fl.slope * H)
+                dkey = key * (1.0 / dz + fl.slope * fit)
+        with np.errstate(divide="ignore"):
+            fl.tables[(lo, hi)] = grid, key, 1.0 / dkey
+    grid, key, de = fl.tables[(lo, hi)]
     rise = 1.0 if key[-1] > key[0] else -1.0
-    e = np.interp(rise * v, rise * key, grid)
+    i = np.clip(np.searchsorted(rise * key, rise * v) - 1, 0, key.size - 2)
+    w = key[i + 1] - key[i]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x = np.clip((v - key[i]) / w, 0.0, 1.0)
+    r = 1.0 - x
+    e = (grid[i] * (1.0 + 2.0 * x) + (w * de[i]) * x) * (r * r) + (
+        grid[i + 1] * (3.0 - 2.0 * x) - (w * de[i + 1]) * r) * (x * x)
+    e = np.clip(np.where(np.isfinite(e), e, np.interp(rise * v, rise * key, grid)), lo, hi)
     a, b = np.full(v.shape, lo), np.full(v.shape, hi)
     for _ in range(60):
         val, der = f(e)
