@@ -46,6 +46,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.polynomial import Chebyshev
 from numpy.polynomial import chebyshev as _cheb
+from scipy.fft import dct
 from scipy.optimize import brentq
 
 from .piecewise import branch, time_pieces
@@ -63,6 +64,8 @@ FIRST_TIME, FIRST_MAX = 4.0, 4
 #: There, a characteristic's first panel ends where it comes within ``NEAR`` of the zero (where
 #: it sweeps across the arcs fastest, the rest split as above). [-]
 NEAR = 0.1
+#: Panels evaluated at once (their arrays stay in the processor's cache). [-]
+BLOCK = 640
 #: Rounds of panel halving before a characteristic is handed to DOP853. [-]
 MAX_ROUNDS = 30
 #: Samples of ``F`` on [0, 1] for its zeros. [-]
@@ -183,8 +186,12 @@ def _fit(f, lo, hi, degrees, scale=0.0):
         vals = f(x)
         if not np.all(np.isfinite(vals)):
             return None
-        fit = Chebyshev.fit(x, vals, deg, domain=[lo, hi])
-        coef = np.abs(fit.coef)
+        # interpolation at the points (Chebyshev.fit's, in a DCT-II): T_k(-cos a) = (-1)^k cos(k a)
+        c = dct(vals, type=2) / n
+        c[0] *= 0.5
+        c[1::2] *= -1.0
+        fit = Chebyshev(c, domain=[lo, hi])
+        coef = np.abs(c)
         if np.max(coef[-4:]) <= 1e-13 * max(float(np.max(coef)), scale):
             return fit
     return None
@@ -427,16 +434,40 @@ def trace_u(fl, u0, eta0, lnG0, J0, rtol, j_scale, count, u1=None):
 
 
 def _eta(fl, v, sgn):
-    """``eta`` at the coordinates ``v`` (rows of ``sgn``'s sides). [-]"""
+    """``eta`` at the coordinates ``v`` (of ``sgn``'s sides, or, ``v`` of two dimensions, of
+    its rows', ascending). [-]"""
     if len(fl.branches) == 1:
         b = next(iter(fl.branches.values()))
         return b.eta(np.clip(v, b.lo, b.hi))
     out = np.empty(v.shape)
+    if v.ndim == 2:   # the rows of the side below the zero, then those above
+        r = np.searchsorted(sgn, 0.0)
+        for sg, m in ((-1.0, slice(0, r)), (1.0, slice(r, None))):
+            b = fl.branches[sg]
+            out[m] = b.eta(np.clip(v[m], b.lo, b.hi))
+        return out
     for sg, b in fl.branches.items():
         m = sgn == sg
         if m.any():
             out[m] = b.eta(np.clip(v[m], b.lo, b.hi))
     return out
+
+
+def _panels(fl, x, C, w, T, ch, a, b, u0, v0, sgn):
+    """``dL``, the panels' ``J`` sums and the error estimates of ``L`` and ``J`` of the panels
+    ``[a, b]`` of the characteristics ``ch`` (one block of :func:`_quadrature`'s)."""
+    hw = 0.5 * (b - a)
+    s = (a + hw)[:, None] + hw[:, None] * x[None, :]     # time from the start
+    eta = _eta(fl, fl.advance(v0[ch, None], s), sgn[ch])
+    p, q = fl.integrands(u0[ch, None] + fl.d * s, eta)
+    Lloc = (p @ C.T) * hw[:, None]
+    dL = Lloc[:, -1]
+    with np.errstate(over="ignore", invalid="ignore"):
+        gq = q * np.exp(Lloc - dL[:, None])
+    bJ = (gq @ w) * hw
+    eL = np.abs(p @ T).sum(axis=1) * hw
+    eJ = np.abs(gq @ T).sum(axis=1) * hw
+    return dL, bJ, eL, eJ
 
 
 def _quadrature(fl, idx, u0, v0, span, sgn, rtol, j_scale, count, ok):
@@ -471,18 +502,12 @@ def _quadrature(fl, idx, u0, v0, span, sgn, rtol, j_scale, count, ok):
         if ch.size == 0:
             break
         count()
-        hw = 0.5 * (b - a)
-        s = (a + hw)[:, None] + hw[:, None] * x[None, :]     # time from the start
-        sg = sgn[ch, None] * np.ones(x.size)
-        eta = _eta(fl, fl.advance(v0[ch, None], s), sg)
-        p, q = fl.integrands(u0[ch, None] + fl.d * s, eta)
-        Lloc = (p @ C.T) * hw[:, None]
-        dL = Lloc[:, -1]
-        with np.errstate(over="ignore", invalid="ignore"):
-            gq = q * np.exp(Lloc - dL[:, None])
-        bJ = (gq @ w) * hw
-        eL = np.abs(p @ T).sum(axis=1) * hw
-        eJ = np.abs(gq @ T).sum(axis=1) * hw
+        if len(fl.branches) == 2:    # each block's rows by side (for :func:`_eta`)
+            order = np.argsort(sgn[ch], kind="stable")
+            ch, a, b = ch[order], a[order], b[order]
+        dL, bJ, eL, eJ = (np.concatenate(v) for v in zip(*(
+            _panels(fl, x, C, w, T, ch[k:k + BLOCK], a[k:k + BLOCK], b[k:k + BLOCK], u0, v0, sgn)
+            for k in range(0, ch.size, BLOCK)), strict=True))
         good = (eL <= SAFETY * rtol) & (eJ <= SAFETY * rtol * (j_scale + np.abs(bJ)))
         bad = ~np.isfinite(dL) | ~np.isfinite(bJ)
         if bad.any():

@@ -15,8 +15,10 @@ from numpy.polynomial import chebyshev as _cheb
 
 #: Degree of the pieces of :class:`Branch`. [-]
 BRANCH_DEGREE = 8
+#: Most equal cells of the lookup of a :class:`Branch`'s pieces. [-]
+CELLS = 4096
 #: Points of the table of the coordinate that starts the inversion. [-]
-START_TABLE = 1025
+START_TABLE = 257
 #: Degree and fewest equal pieces of the piecewise form of ``H`` and the fit. [-]
 TIME_DEGREE, TIME_PIECES = 12, 32
 #: Tolerance of that form's last two Chebyshev coefficients, relative to the largest value of
@@ -36,9 +38,18 @@ class Branch:
     edges: np.ndarray
 
     def __post_init__(self):
-        self.cols = [np.ascontiguousarray(c) for c in self.coef.T]
         self.lo, self.hi = float(self.edges[0]), float(self.edges[-1])
-        self.scale = 2.0 / np.diff(self.edges)
+        # a column per piece: its start, 2 / its width and its coefficients
+        self.table = np.vstack([self.edges[:-1], 2.0 / np.diff(self.edges), self.coef.T])
+        # the pieces halved from equal ones: the piece of each of m equal cells whose edges
+        # hold all the pieces' (None: more than CELLS needed)
+        self.cells, m, inner = None, 1, (self.edges[1:-1] - self.lo) / (self.hi - self.lo)
+        while m <= CELLS:
+            if np.all(np.abs(inner * m - np.round(inner * m)) <= 1e-9):
+                mid = self.lo + (self.hi - self.lo) * (np.arange(m) + 0.5) / m
+                self.cells = m / (self.hi - self.lo), np.searchsorted(self.edges[1:-1], mid)
+                break
+            m *= 2
 
     def eta(self, v):
         """The function (``eta``) at ``v`` (Horner's rule on each point's piece).
@@ -53,16 +64,30 @@ class Branch:
         numpy.ndarray
             ``eta``. [-]
         """
-        k = np.clip(np.searchsorted(self.edges, v, side="right") - 1, 0, self.coef.shape[0] - 1)
-        y = v - self.edges[k]
-        y *= self.scale[k]
+        if self.cells is None:
+            k = np.clip(np.searchsorted(self.edges, v, side="right") - 1, 0,
+                        self.coef.shape[0] - 1)
+        else:   # (NaN: cell 0)
+            scale, piece = self.cells
+            k = piece.take(np.fmin(np.fmax((v - self.lo) * scale, 0.0),
+                                   piece.size - 1.0).astype(np.intp))
+        t = self.table   # (gathers row by row: one array of all rows would leave the cache)
+        y = v - t[0].take(k)
+        y *= t[1].take(k)
         y -= 1.0    # the local variable in [-1, 1]
-        cols = self.cols
-        out = cols[0][k]
-        for col in cols[1:]:
+        out = t[2].take(k)
+        for col in t[3:]:
             out *= y
-            out += col[k]
+            out += col.take(k)
         return out
+
+
+@functools.lru_cache(maxsize=4)
+def _nodes(n):
+    """The ``n`` Chebyshev points of the first kind on [-1, 1] (descending) and the matrix from
+    values there to Chebyshev coefficients."""
+    xk = np.cos((2 * np.arange(n) + 1) * np.pi / (2 * n))
+    return xk, np.linalg.inv(_cheb.chebvander(xk, n - 1))
 
 
 @functools.lru_cache(maxsize=4)
@@ -95,8 +120,7 @@ def piecewise(f, lo, hi, start, tol):
     Branch or None
     """
     n = BRANCH_DEGREE + 1
-    xk = np.cos((2 * np.arange(n) + 1) * np.pi / (2 * n))
-    V = np.linalg.inv(_cheb.chebvander(xk, n - 1))
+    xk, V = _nodes(n)
     a = np.linspace(lo, hi, start + 1)
     a, b = a[:-1], a[1:]
     done = []   # (start, end, Chebyshev coefficients)
@@ -146,10 +170,10 @@ def branch(fl, sgn, lo, hi, start=32):
 
 
 def time_pieces(fl):
-    """``H`` and the fit of flow ``fl`` (their domain [0, 1]) on ``TIME_PIECES`` (doubled up to
-    eight times) equal pieces of degree ``TIME_DEGREE``, or their Chebyshev series in one array
-    where the pieces' last two Chebyshev coefficients do not fall within ``TIME_TOL`` of each
-    function's largest value.
+    """``H`` and the fit of flow ``fl`` (their domain [0, 1]) on ``TIME_PIECES`` or, if more, as
+    many as the fit's degree (doubled up to eight times) equal pieces of degree ``TIME_DEGREE``,
+    or their Chebyshev series in one array where the pieces' last two Chebyshev coefficients do
+    not fall within ``TIME_TOL`` of each function's largest value (on the first pieces' points).
 
     Parameters
     ----------
@@ -159,7 +183,8 @@ def time_pieces(fl):
     Returns
     -------
     callable
-        ``eta -> (H, fit)``, each of the shape of ``eta``.
+        ``eta -> (H, fit)``: one array, ``H`` and the fit in turn, each of the shape of
+        ``eta``.
     """
     both = np.zeros((fl.H.coef.size, 2))
     both[:, 0], both[:fl.fit.coef.size, 1] = fl.H.coef, fl.fit.coef
@@ -167,13 +192,13 @@ def time_pieces(fl):
     def series(e):
         return _cheb.chebval(2.0 * e - 1.0, both)
     n = TIME_DEGREE + 1
-    xk = np.cos((2 * np.arange(n) + 1) * np.pi / (2 * n))
-    V = np.linalg.inv(_cheb.chebvander(xk, n - 1))
-    size = np.max(np.abs(series(np.linspace(0.0, 1.0, 257))), axis=1)
-    m = TIME_PIECES
+    xk, V = _nodes(n)
+    m, size = max(TIME_PIECES, fl.fit.coef.size - 1), None
     for _ in range(4):
         a = np.arange(m) / m
         vals = series((a[:, None] + (0.5 + 0.5 * xk) / m).ravel())    # (2, m n)
+        if size is None:    # each function's largest value, on the first pieces' points
+            size = np.max(np.abs(vals), axis=1)
         coef = vals.reshape(2, m, n) @ V.T      # (2, m, n) Chebyshev coefficients
         if np.all(np.isfinite(coef)) and np.all(
                 np.max(np.abs(coef[..., -2:]), axis=(1, 2)) <= TIME_TOL * size):
@@ -181,9 +206,8 @@ def time_pieces(fl):
         m *= 2
     else:
         return series
-    # monomials, highest first, column j of each function's table
-    mono = (coef @ _monomials(n))[..., ::-1]
-    cols = [[np.ascontiguousarray(mono[f, :, j]) for j in range(n)] for f in (0, 1)]
+    # monomials, highest first: table j holds the two functions' j-th, a column per piece
+    mono = np.ascontiguousarray(np.transpose((coef @ _monomials(n))[..., ::-1], (2, 0, 1)))
 
     def pieces(e):
         x = e * m
@@ -191,14 +215,11 @@ def time_pieces(fl):
         y = x - k
         y *= 2.0
         y -= 1.0
-        out = []
-        for c in cols:
-            r = c[0][k]
-            for col in c[1:]:
-                r *= y
-                r += col[k]
-            out.append(r)
-        return out
+        r = mono[0].take(k, axis=1)
+        for c in mono[1:]:
+            r *= y
+            r += c.take(k, axis=1)
+        return r
     return pieces
 
 
@@ -219,14 +240,30 @@ def _invert(fl, v, sgn, lo, hi):
             H, fit = both(e)
             with np.errstate(divide="ignore", invalid="ignore"):
                 return np.log(np.abs(dz)) + fl.slope * H - lv, 1.0 / dz + fl.slope * fit
-    # the start: interpolated in a table of the coordinate (monotone in eta; one per side)
+    # the start: cubic Hermite interpolation in a table of the coordinate and its derivative
+    # (monotone in eta; one per side)
     if (lo, hi) not in fl.tables:
         grid = lo + (hi - lo) * 0.5 * (1.0 - np.cos(np.linspace(0.0, np.pi, START_TABLE)[1:-1]))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            fl.tables[(lo, hi)] = grid, fl.coord(grid, sgn)
-    grid, key = fl.tables[(lo, hi)]
+        H, fit = both(grid)
+        if fl.zero is None:
+            key, dkey = H, fit
+        else:
+            dz = grid - fl.zero
+            with np.errstate(divide="ignore", invalid="ignore"):
+                key = np.abs(dz) * np.exp(fl.slope * H)
+                dkey = key * (1.0 / dz + fl.slope * fit)
+        with np.errstate(divide="ignore"):
+            fl.tables[(lo, hi)] = grid, key, 1.0 / dkey
+    grid, key, de = fl.tables[(lo, hi)]
     rise = 1.0 if key[-1] > key[0] else -1.0
-    e = np.interp(rise * v, rise * key, grid)
+    i = np.clip(np.searchsorted(rise * key, rise * v) - 1, 0, key.size - 2)
+    w = key[i + 1] - key[i]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x = np.clip((v - key[i]) / w, 0.0, 1.0)
+    r = 1.0 - x
+    e = (grid[i] * (1.0 + 2.0 * x) + (w * de[i]) * x) * (r * r) + (
+        grid[i + 1] * (3.0 - 2.0 * x) - (w * de[i + 1]) * r) * (x * x)
+    e = np.clip(np.where(np.isfinite(e), e, np.interp(rise * v, rise * key, grid)), lo, hi)
     a, b = np.full(v.shape, lo), np.full(v.shape, hi)
     for _ in range(60):
         val, der = f(e)
