@@ -353,7 +353,7 @@ def test_the_projected_spectral_march_on_every_path(case, kw):
 def test_the_shared_squares_give_numpys_matrix_powers_bit_for_bit():
     """The projected march's powers from the shared squares of E are numpy's matrix_power (the
     same products in the same order) for every exponent it takes, whichever squares exist."""
-    from psarc.solvers.projected import _doubling, _matrix_power
+    from psarc.solvers.spectral import _doubling, _matrix_power
 
     E = np.random.default_rng(5).standard_normal((9, 9)) / 3.0
     for k in range(70):

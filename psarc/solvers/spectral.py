@@ -15,11 +15,14 @@ Method of lines: Chebyshev collocation across the arcs, exact integration along 
   the homogeneous part is marched on its own).
 
 The only error left is the spectral truncation across the arc, which falls exponentially with
-the number of modes; it is estimated by comparing two resolutions.
+the number of modes; it is estimated by comparing the wall stress of two resolutions, the
+coarser marched projected on the wall and the axis alone (:func:`spectral_wall_axis`).
 """
 from __future__ import annotations
 
+import functools
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.linalg import expm
@@ -138,7 +141,8 @@ def _homogeneous_march(M, tau, u0):
     Steps that are equal up to round-off (uniform silo grids, geometric hopper grids) use one
     matrix exponential and its powers (:func:`_powers_applied`), with the first-order
     correction ``eps_i M u_i`` for the round-off offsets ``eps_i`` of the arcs from the exact
-    uniform positions. Other grids use one exponential per distinct step, marched in turn.
+    uniform positions, formed on the arcs whose offset is not 0 (elsewhere it is 0). Other
+    grids use one exponential per distinct step, marched in turn.
     """
     n = tau.size
     if n == 1:
@@ -147,12 +151,11 @@ def _homogeneous_march(M, tau, u0):
     eps = (tau - tau[0]) - h * np.arange(n)
     if np.max(np.abs(eps)) <= 1e-8 * abs(h):
         u = _powers_applied(expm(M * h), u0, n)
-        if np.any(eps):
-            correction = u @ M.T
-            for i in range(0, n, ROWS_PER_BLOCK):   # eps_i (M u_i), added by blocks of rows
-                block = correction[i:i + ROWS_PER_BLOCK]
-                block *= eps[i:i + ROWS_PER_BLOCK, None]
-                u[i:i + ROWS_PER_BLOCK] += block
+        off = np.flatnonzero(eps)   # the arcs off the uniform positions (elsewhere eps_i = 0)
+        if off.size:
+            correction = u[off] @ M.T
+            correction *= eps[off, None]
+            u[off] += correction
         return u
     out = np.empty((n, u0.size))
     out[0] = u0
@@ -273,6 +276,216 @@ def solve_nodes(scene: Scene, m: int, sigma_top=None, system=None):
     return _homogeneous_march(aug, tau, y0)[:, :m]
 
 
+# ---- the march projected on the wall and the axis ---------------------------------------------
+def spectral_wall_axis(scene, m: int, steps=None, want_last: bool = True):
+    r"""Effective radial stress at the wall and on the axis on every arc of a centred scene.
+
+    :func:`psarc.solvers.spectral.solve_nodes` projected as it goes. The semi-discrete system
+    of docs/theory.md section 6,
+
+    .. math::
+
+        \frac{d\sigma}{d\tau} = M \sigma + e^{g\tau} q, \qquad
+        \sigma(\tau_i) = e^{g\tau_i} v + E^i \left(\sigma_0 - e^{g\tau_0} v\right), \qquad
+        (g I - M)\, v = q, \qquad E = e^{M h},
+
+    (``tau = r``, ``g = 0`` for a silo; ``tau = ln r``, ``g = 1`` for a hopper) is marched
+    with the same split into a particular solution and a homogeneous part and the same matrix
+    exponential ``E`` of the uniform step ``h``; but only the rows ``p^T E^i`` are formed
+    (``p`` the interpolation weights of the wall, ``eta = 1``, and the axis, ``eta = 0``),
+    not the powers ``E^i``, so the march costs ``n m`` products per projection instead of
+    ``n m^2``.
+
+    Parameters
+    ----------
+    scene : psarc.scene.Scene
+        A centred scene (silo or hopper, 2D or 3D): its ``family``, ``k_ratio``, ``gamma``,
+        arc labels ``r`` (top arc first) and top stress ``sigma_top_eff`` are used.
+    m : int
+        Number of collocation nodes across the arc (the positive first-kind Chebyshev points,
+        :func:`psarc.solvers.chebyshev.half_nodes`); the solvers use at least 4
+        (:func:`psarc.params.resolutions`). [-]
+    steps : MarchSteps, optional
+        The scene's :func:`march_steps` (the same at every resolution); default formed here.
+    want_last : bool
+        Whether the last arc's nodes are wanted (default True); if False, ``last_nodes`` may be
+        None (they are formed only where the choice of the march needs them).
+
+    Returns
+    -------
+    wall : numpy.ndarray
+        Effective radial stress :math:`\sigma_R' = \sigma_R + T` at the wall on every arc,
+        shape ``(len(scene.r),)``. [Pa]
+    axis : numpy.ndarray
+        Effective radial stress on the axis on every arc, of the same shape. [Pa]
+    last_nodes : numpy.ndarray or None
+        Effective radial stress at the ``m`` nodes of the last arc (descending ``eta``),
+        shape ``(m,)``; None if not wanted (``want_last=False``) and not formed. [Pa]
+
+    Notes
+    -----
+    The choice between the split and the augmented march
+    ``[sigma; e^{g tau}]' = [[M, q], [0, g]] [sigma; e^{g tau}]`` is that of ``solve_nodes``:
+    its test needs the largest stress at any node, for which a lower bound from the
+    projections is used, and the whole state only when the bound does not settle it. Arcs
+    that are not uniform in ``tau`` are marched by the whole state
+    (:func:`psarc.solvers.spectral._homogeneous_march`), then projected. The numbers are those
+    of ``solve_nodes`` interpolated at ``eta = 1`` and ``0``; only the round-off differs
+    (1e-13 relative, tests/test_sweep.py).
+
+    References
+    ----------
+    .. [1] docs/theory.md, section 6 (the high-accuracy solver).
+    """
+    M, q, g_tau = semi_discrete_system(scene.family, scene.k_ratio, scene.gamma, m)
+    steps = steps if steps is not None else march_steps(scene)
+    tau = steps.tau
+    P, P_sums = _wall_axis_weights(m)                          # (m, 2): wall, axis weights
+    sigma_top = np.full(m, scene.sigma_top_eff)
+    shifted = g_tau * np.eye(m) - M
+    if split_is_conditioned(shifted):
+        v = np.linalg.solve(shifted, q)
+        growth = steps.growth
+        hom, hom_last = _projected_march(M, steps, sigma_top - growth[0] * v, P, last=False)
+        proj = growth[:, None] * (v @ P)[None, :] + hom
+        p_max = np.max(growth) * np.max(np.abs(v))
+        bound = max(np.max(np.abs(proj) / P_sums), np.max(np.abs(sigma_top)))
+        # the largest stress at any node is at least max(bound, |last|): the last arc's nodes
+        # are formed only when they are wanted or when the projections do not settle the test
+        if want_last or not p_max <= _SPLIT_CANCEL_MAX * max(bound, 1e-300):
+            last = growth[-1] * v + hom_last()
+            bound = max(bound, np.max(np.abs(last)))
+        if p_max <= _SPLIT_CANCEL_MAX * max(bound, 1e-300):
+            return proj[:, 0], proj[:, 1], (last if want_last else None)
+        particular = growth[:, None] * v[None, :]
+        sigma = particular + _homogeneous_march(M, tau, sigma_top - particular[0])
+        if np.max(np.abs(particular)) <= _SPLIT_CANCEL_MAX * max(np.max(np.abs(sigma)), 1e-300):
+            proj = sigma @ P
+            return proj[:, 0], proj[:, 1], sigma[-1]
+    scale = max(np.max(np.abs(q)) / max(np.max(np.abs(M)), 1e-300), 1e-300)
+    aug = np.zeros((m + 1, m + 1))
+    aug[:m, :m] = M
+    aug[:m, m] = q / scale
+    aug[m, m] = g_tau
+    y0 = np.concatenate([sigma_top, [scale * math.exp(g_tau * tau[0])]])
+    proj, last = _projected_march(aug, steps, y0, np.vstack([P, np.zeros((1, 2))]))
+    return proj[:, 0], proj[:, 1], last[:m]
+
+
+@dataclass(frozen=True)
+class MarchSteps:
+    """The march variable of a centred scene's arcs and what the projected march reads of it:
+    ``tau`` (:func:`psarc.solvers.spectral.march_variable`), ``growth = exp(gamma_tau tau)``,
+    the uniform step ``h``, the offsets ``eps`` of the arcs from the uniform positions, and
+    ``uniform`` (the offsets are round-off: one exponential serves every step)."""
+
+    tau: np.ndarray
+    growth: np.ndarray
+    h: float
+    eps: np.ndarray
+    uniform: bool
+
+
+def march_steps(scene) -> MarchSteps:
+    """The :class:`MarchSteps` of a centred scene (the same for every resolution).
+
+    Parameters
+    ----------
+    scene : psarc.scene.Scene
+        A centred scene: its ``family`` and arc labels ``r`` are used.
+
+    Returns
+    -------
+    MarchSteps
+    """
+    tau = march_variable(scene.family, scene.r)
+    n = tau.size
+    h = (tau[-1] - tau[0]) / max(n - 1, 1)
+    eps = (tau - tau[0]) - h * np.arange(n)
+    g_tau = 0.0 if scene.family.kind == SILO else 1.0      # as semi_discrete_system
+    return MarchSteps(tau, np.exp(g_tau * tau), h, eps,
+                      not (n == 1 or np.max(np.abs(eps)) > 1e-8 * abs(h)))
+
+
+@functools.lru_cache(maxsize=16)
+def _wall_axis_weights(m: int):
+    """``P`` (m, 2) with ``nodes @ P`` the even interpolant at ``eta = 1`` and ``eta = 0``, and
+    its columns' sums of magnitudes (the largest node value is at least ``|p^T u| / sum|p|``)."""
+    P = interpolate_even(np.eye(m), m, [1.0, 0.0])
+    sums = np.sum(np.abs(P), axis=0)
+    P.flags.writeable = sums.flags.writeable = False
+    return P, sums
+
+
+def _projected_march(M, steps: MarchSteps, u0, P, last: bool = True):
+    """``(P^T u_i for every arc i, u_last)`` with ``u_i = exp(M (tau_i - tau_0)) u0``, as
+    :func:`psarc.solvers.spectral._homogeneous_march` (blocks of ``K ~ sqrt(n)`` powers, first-order
+    correction ``eps_i M u_i`` for the round-off offsets of the arcs from a uniform grid).
+    With ``last=False`` the second item is a function that forms ``u_last`` when called."""
+    tau, h, eps = steps.tau, steps.h, steps.eps
+    n = tau.size
+    if not steps.uniform:
+        u = _homogeneous_march(M, tau, u0)
+        return u @ P, (u[-1] if last else lambda: u[-1])
+    E = expm(M * h)
+    K = max(1, int(math.ceil(math.sqrt(n))))
+    J = -(-n // K)
+    squares = [E]                                     # E^(2^i), shared by the powers below
+    rows = _doubling(P.T, squares, K)                 # block k: P^T E^k (k < K)
+    big = _matrix_power(squares, K)
+    starts = _doubling(u0[None, :], [big.T], J)       # row j: (E^K)^j u0
+    k_out = P.shape[1]
+    proj = (starts @ rows.T).reshape(J * K, k_out)[:n]
+    proj_m = (starts @ (rows @ M).T).reshape(J * K, k_out)[:n]   # P^T E^k M = P^T M E^k
+
+    def last_state():
+        u = _matrix_power(squares, (n - 1) % K) @ starts[(n - 1) // K]
+        return u + eps[-1] * (M @ u)
+
+    return proj + eps[:, None] * proj_m, (last_state() if last else last_state)
+
+
+def _doubling(R0, squares: list, count: int):
+    """``R0 E^k`` for ``k < count``, stacked as ``count`` blocks of the rows of ``R0``, by
+    doubling: ``log2(count)`` matrix products of growing stacks instead of ``count`` small ones.
+    ``squares`` holds ``E^(2^i)`` (at least ``E``); the squares formed are appended to it."""
+    rows = R0.shape[0]
+    out = np.empty((count * rows, R0.shape[1]))
+    out[:rows] = R0
+    have, i = 1, 0                                    # squares[i] = E^have
+    while have < count:
+        take = min(have, count - have)
+        out[have * rows:(have + take) * rows] = out[:take * rows] @ squares[i]
+        have += take
+        i += 1
+        if have < count and i == len(squares):
+            squares.append(squares[-1] @ squares[-1])
+    return out
+
+
+def _matrix_power(squares: list, k: int):
+    """``numpy.linalg.matrix_power(E, k)`` (the same products in the same order, bit for bit)
+    from the squares ``E^(2^i)`` (at least ``E``; the squares formed are appended)."""
+    E = squares[0]
+    if k == 0:
+        return np.eye(E.shape[0])
+    if k == 1:
+        return E
+    if len(squares) == 1:
+        squares.append(E @ E)
+    if k <= 3:
+        return squares[1] if k == 2 else squares[1] @ E
+    result, i = None, 0
+    while k > 0:
+        if i == len(squares):
+            squares.append(squares[-1] @ squares[-1])
+        k, bit = divmod(k, 2)
+        if bit:
+            result = squares[i] if result is None else result @ squares[i]
+        i += 1
+    return result
+
+
 def solve_accurate(scene: Scene, n_modes: int | None = None, eta_out=None):
     """Solve a scene with the spectral solver at two resolutions.
 
@@ -290,12 +503,14 @@ def solve_accurate(scene: Scene, n_modes: int | None = None, eta_out=None):
     dict with ``sigma`` (effective radial stress at ``eta_out`` on every arc), ``wall`` (at
     ``eta = 1``), ``axis`` (at ``eta = 0``), ``n_modes``, ``error_estimate`` (largest
     difference of the wall stress between the two resolutions, relative to its largest
-    magnitude), ``nodes`` (the node values at the finer resolution, :func:`solve_nodes`) and
-    ``system`` (its :func:`semi_discrete_system`).
+    magnitude; the coarser wall from :func:`spectral_wall_axis`, which differs from the
+    interpolated nodes of :func:`solve_nodes` by round-off alone), ``nodes`` (the node values
+    at the finer resolution, :func:`solve_nodes`) and ``system`` (its
+    :func:`semi_discrete_system`).
     """
     m1, m2 = resolutions(n_modes, DEFAULT_MODES)
     eta_out = scene.eta_centres if eta_out is None else np.asarray(eta_out, dtype=float)
-    coarse_wall = interpolate_even(solve_nodes(scene, m1), m1, [1.0])[:, 0]   # for the estimate
+    coarse_wall = spectral_wall_axis(scene, m1, want_last=False)[0]   # for the estimate
     system = semi_discrete_system(scene.family, scene.k_ratio, scene.gamma, m2)
     nodes = solve_nodes(scene, m2, system=system)
     ends = interpolate_even(nodes, m2, [1.0, 0.0])
