@@ -204,3 +204,41 @@ def test_barycentric_is_exact_for_polynomials_and_at_nodes():
     one = chebyshev.barycentric(np.sin(x), x, w, mixed)
     assert np.max(np.abs(both[1] - one)) < 1e-15
     assert np.array_equal(both[1, 3:], one[3:])
+
+
+@pytest.mark.parametrize("case", CENTRED)
+def test_the_estimate_takes_the_coarse_wall_from_the_projected_march(case):
+    """solve_accurate's coarser wall comes from the march projected on the wall and the axis
+    (spectral_wall_axis): it equals the coarser node values interpolated at the wall to
+    round-off (3e-15 of the largest wall stress measured on cone3d; asserted 1e-14), so the
+    error estimate moves by round-off alone (its difference from the estimate of the whole
+    coarser state at most 1e-14, the estimate being relative to the same scale)."""
+    sc = psarc.build_scene(case, n_cells=8)
+    m1, m2 = 24, 36
+    nodes_wall = chebyshev.interpolate_even(spectral.solve_nodes(sc, m1), m1, [1.0])[:, 0]
+    projected = spectral.spectral_wall_axis(sc, m1, want_last=False)[0]
+    scale = np.max(np.abs(nodes_wall))
+    np.testing.assert_allclose(projected, nodes_wall, rtol=0, atol=1e-14 * scale)
+    sol = spectral.solve_accurate(sc)
+    whole = float(np.max(np.abs(sol["wall"] - nodes_wall)) / np.max(np.abs(sol["wall"])))
+    assert sol["n_modes"] == m2 and abs(sol["error_estimate"] - whole) <= 1e-14
+
+
+@pytest.mark.parametrize("case", ["silo3d", "cone3d", "wedge2d"])
+def test_the_offset_correction_is_formed_on_the_offset_arcs_alone(case):
+    """The first-order correction eps_i M u_i of the block-power march is formed where the
+    arc's offset eps_i from the uniform position is not 0 (elsewhere it is 0): the march equals
+    the correction formed on every arc, to round-off of the largest state (1e-15)."""
+    sc = psarc.build_scene(case)
+    m = 24
+    M, _, _ = spectral.semi_discrete_system(sc.family, sc.k_ratio, sc.gamma, m)
+    tau = spectral.march_variable(sc.family, sc.r)
+    n = tau.size
+    h = (tau[-1] - tau[0]) / (n - 1)
+    eps = (tau - tau[0]) - h * np.arange(n)
+    assert 0 < np.count_nonzero(eps) < n        # both kinds of arcs are present
+    u0 = np.linspace(1.0, 2.0, m)
+    u = spectral._powers_applied(expm(M * h), u0, n)
+    every = u + eps[:, None] * (u @ M.T)
+    out = spectral._homogeneous_march(M, tau, u0)
+    np.testing.assert_allclose(out, every, rtol=0, atol=1e-15 * np.max(np.abs(every)))

@@ -257,15 +257,13 @@ def solve_nodes(scene: Scene, m: int, sigma_top=None, system=None):
         v = np.linalg.solve(shifted, q)
         growth = np.exp(g_tau * tau)
         sigma = _homogeneous_march(M, tau, sigma_top - growth[0] * v)
-        highs, lows = [], []   # of each block of rows: the largest and smallest stress
         for i in range(0, sigma.shape[0], ROWS_PER_BLOCK):   # the particular solution
-            block = sigma[i:i + ROWS_PER_BLOCK]
-            block += np.multiply.outer(growth[i:i + ROWS_PER_BLOCK], v)
-            highs.append(np.max(block))
-            lows.append(np.min(block))
-        # the largest |particular| is the product of the largest factors (rounding is monotone)
+            sigma[i:i + ROWS_PER_BLOCK] += np.multiply.outer(growth[i:i + ROWS_PER_BLOCK], v)
+        # the largest |particular| is the product of the largest factors (rounding is monotone);
+        # the largest stress is at least that of the end arcs, which mostly settles the test
         p_max = np.max(growth) * np.max(np.abs(v))
-        if p_max <= _SPLIT_CANCEL_MAX * max(np.max(highs), -np.min(lows), 1e-300):
+        if any(p_max <= _SPLIT_CANCEL_MAX * max(np.max(np.abs(part)), 1e-300)
+               for part in (sigma[[0, -1]], sigma)):
             return sigma
     scale = max(np.max(np.abs(q)) / max(np.max(np.abs(M)), 1e-300), 1e-300)
     aug = np.zeros((m + 1, m + 1))
