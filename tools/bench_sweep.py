@@ -377,7 +377,7 @@ def section(res: dict, args) -> str:
     add("")
     add("Where the time goes, and what is left: the sweep of a centred case builds no table and "
         "marches the spectral solution projected on the wall and the axis "
-        "(`psarc.solvers.projected.spectral_wall_axis`); what remains per design is the scene "
+        "(`psarc.solvers.spectral.spectral_wall_axis`); what remains per design is the scene "
         "(the arcs, `psarc.scene.arc_grid`), the two spectral systems, their condition numbers "
         "and exponentials, each a few NumPy calls on 24 x 24 and 36 x 36 matrices. The whole "
         "Result of a centred case adds the field interpolated at the cell centres and its hoop "
