@@ -265,13 +265,20 @@ def solve_nodes(scene: Scene, m: int, sigma_top=None, system=None):
         if any(p_max <= _SPLIT_CANCEL_MAX * max(np.max(np.abs(part)), 1e-300)
                for part in (sigma[[0, -1]], sigma)):
             return sigma
+    aug, y0 = _augmented(M, q, g_tau, sigma_top, tau[0])
+    return _homogeneous_march(aug, tau, y0)[:, :m]
+
+
+def _augmented(M, q, g_tau, sigma_top, tau0):
+    """The forced system as one homogeneous system of size ``m + 1`` (the source ``q exp(g tau)``
+    carried as an extra unknown, scaled to the size of ``M``), and its state on the top arc."""
+    m = M.shape[0]
     scale = max(np.max(np.abs(q)) / max(np.max(np.abs(M)), 1e-300), 1e-300)
     aug = np.zeros((m + 1, m + 1))
     aug[:m, :m] = M
     aug[:m, m] = q / scale
     aug[m, m] = g_tau
-    y0 = np.concatenate([sigma_top, [scale * math.exp(g_tau * tau[0])]])
-    return _homogeneous_march(aug, tau, y0)[:, :m]
+    return aug, np.concatenate([sigma_top, [scale * math.exp(g_tau * tau0)]])
 
 
 # ---- the march projected on the wall and the axis ---------------------------------------------
@@ -360,12 +367,7 @@ def spectral_wall_axis(scene, m: int, steps=None, want_last: bool = True):
         if np.max(np.abs(particular)) <= _SPLIT_CANCEL_MAX * max(np.max(np.abs(sigma)), 1e-300):
             proj = sigma @ P
             return proj[:, 0], proj[:, 1], sigma[-1]
-    scale = max(np.max(np.abs(q)) / max(np.max(np.abs(M)), 1e-300), 1e-300)
-    aug = np.zeros((m + 1, m + 1))
-    aug[:m, :m] = M
-    aug[:m, m] = q / scale
-    aug[m, m] = g_tau
-    y0 = np.concatenate([sigma_top, [scale * math.exp(g_tau * tau[0])]])
+    aug, y0 = _augmented(M, q, g_tau, sigma_top, tau[0])
     proj, last = _projected_march(aug, steps, y0, np.vstack([P, np.zeros((1, 2))]))
     return proj[:, 0], proj[:, 1], last[:m]
 
