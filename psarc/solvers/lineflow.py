@@ -190,10 +190,9 @@ def _fit(f, lo, hi, degrees, scale=0.0):
         c = dct(vals, type=2) / n
         c[0] *= 0.5
         c[1::2] *= -1.0
-        fit = Chebyshev(c, domain=[lo, hi])
         coef = np.abs(c)
         if np.max(coef[-4:]) <= 1e-13 * max(float(np.max(coef)), scale):
-            return fit
+            return Chebyshev(c, domain=[lo, hi])
     return None
 
 
@@ -322,7 +321,10 @@ def autonomous(G, d, integrands, end_zero=False, t_R=0.0, side=1.0):
     if fit is None:
         return None
     fl = Flow(t_R, side, d, zero, slope, zero if zero is not None else
-              (1.0 if sgn[0] > 0 else 0.0), fit, fit.integ(lbnd=0.0), {}, integrands)
+              (1.0 if sgn[0] > 0 else 0.0), fit,
+              # (Chebyshev.integ(lbnd=0.0) on [0, 1]: in the window, from -1, scaled by 1/2)
+              Chebyshev(_cheb.chebint(fit.coef, lbnd=-1.0, scl=0.5), domain=[0.0, 1.0]), {},
+              integrands)
     if zero is not None and not end_zero:
         fl.first = FIRST_TIME / abs(slope)
     sides = (((1.0, zero, 1.0),) * (zero < 1.0) + ((-1.0, 0.0, zero),) if zero is not None

@@ -43,7 +43,9 @@ class Branch:
         self.table = np.vstack([self.edges[:-1], 2.0 / np.diff(self.edges), self.coef.T])
         # the pieces halved from equal ones: the piece of each of m equal cells whose edges
         # hold all the pieces' (None: more than CELLS needed)
-        self.cells, m, inner = None, 1, (self.edges[1:-1] - self.lo) / (self.hi - self.lo)
+        # (at least as many cells as pieces)
+        self.cells, m = None, 1 << (self.edges.size - 2).bit_length()
+        inner = (self.edges[1:-1] - self.lo) / (self.hi - self.lo)
         while m <= CELLS:
             if np.all(np.abs(inner * m - np.round(inner * m)) <= 1e-9):
                 mid = self.lo + (self.hi - self.lo) * (np.arange(m) + 0.5) / m
@@ -90,6 +92,24 @@ def _nodes(n):
     return xk, np.linalg.inv(_cheb.chebvander(xk, n - 1))
 
 
+def _clenshaw(x, c):
+    """The Chebyshev series of the columns of ``c`` at ``x`` (1-D): one row each; Clenshaw's
+    recurrence as numpy's ``chebval``, operation for operation, in place."""
+    if c.shape[0] < 3:
+        return _cheb.chebval(x, c)
+    x2 = 2.0 * x
+    c0, c1, buf = (np.empty((c.shape[1], x.size)) for _ in range(3))
+    c0[:], c1[:] = c[-2][:, None], c[-1][:, None]
+    for ci in c[-3::-1, :, None]:
+        np.multiply(c1, x2, out=buf)
+        buf += c0                       # c0 + c1 x2
+        np.subtract(ci, c1, out=c0)     # c_i - c1
+        c1, buf = buf, c1
+    c1 *= x
+    c1 += c0
+    return c1
+
+
 @functools.lru_cache(maxsize=4)
 def _monomials(n):
     """Row ``k``: the monomial coefficients of the Chebyshev polynomial ``T_k`` (``n`` rows)."""
@@ -123,7 +143,7 @@ def piecewise(f, lo, hi, start, tol):
     xk, V = _nodes(n)
     a = np.linspace(lo, hi, start + 1)
     a, b = a[:-1], a[1:]
-    done = []   # (start, end, Chebyshev coefficients)
+    done = []   # (starts, ends, Chebyshev coefficients) of each round's converged pieces
     for _ in range(32):
         v = 0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * xk
         e = f(v.ravel())
@@ -131,13 +151,14 @@ def piecewise(f, lo, hi, start, tol):
             return None
         coef = e.reshape(a.size, n) @ V.T
         good = np.all(np.isfinite(coef), axis=1) & (np.max(np.abs(coef[:, -2:]), axis=1) <= tol)
-        done += list(zip(a[good], b[good], coef[good], strict=True))
+        done.append((a[good], b[good], coef[good]))
         if good.all():
-            done.sort(key=lambda piece: piece[0])
-            edges = np.array([piece[0] for piece in done] + [done[-1][1]])
+            starts, ends, coef = (np.concatenate(v) for v in zip(*done, strict=True))
+            order = np.argsort(starts)
+            edges = np.append(starts[order], ends[order[-1]])
             # monomials, highest first, for Horner's rule (degree 8: at most 2^7 times the
             # Chebyshev coefficients)
-            mono = np.stack([piece[2] for piece in done]) @ _monomials(n)
+            mono = coef[order] @ _monomials(n)
             return Branch(mono[:, ::-1], edges)
         m = 0.5 * (a + b)
         a, b = np.concatenate([a[~good], m[~good]]), np.concatenate([m[~good], b[~good]])
@@ -190,7 +211,7 @@ def time_pieces(fl):
     both[:, 0], both[:fl.fit.coef.size, 1] = fl.H.coef, fl.fit.coef
 
     def series(e):
-        return _cheb.chebval(2.0 * e - 1.0, both)
+        return _clenshaw(2.0 * e - 1.0, both)
     n = TIME_DEGREE + 1
     xk, V = _nodes(n)
     m, size = max(TIME_PIECES, fl.fit.coef.size - 1), None
@@ -252,18 +273,21 @@ def _invert(fl, v, sgn, lo, hi):
             with np.errstate(divide="ignore", invalid="ignore"):
                 key = np.abs(dz) * np.exp(fl.slope * H)
                 dkey = key * (1.0 / dz + fl.slope * fit)
+        rise = 1.0 if key[-1] > key[0] else -1.0
         with np.errstate(divide="ignore"):
-            fl.tables[(lo, hi)] = grid, key, 1.0 / dkey
-    grid, key, de = fl.tables[(lo, hi)]
-    rise = 1.0 if key[-1] > key[0] else -1.0
-    i = np.clip(np.searchsorted(rise * key, rise * v) - 1, 0, key.size - 2)
+            fl.tables[(lo, hi)] = grid, key, 1.0 / dkey, rise, rise * key
+    grid, key, de, rise, ascending = fl.tables[(lo, hi)]
+    i = np.clip(np.searchsorted(ascending, rise * v) - 1, 0, key.size - 2)
     w = key[i + 1] - key[i]
     with np.errstate(divide="ignore", invalid="ignore"):
         x = np.clip((v - key[i]) / w, 0.0, 1.0)
     r = 1.0 - x
     e = (grid[i] * (1.0 + 2.0 * x) + (w * de[i]) * x) * (r * r) + (
         grid[i + 1] * (3.0 - 2.0 * x) - (w * de[i + 1]) * r) * (x * x)
-    e = np.clip(np.where(np.isfinite(e), e, np.interp(rise * v, rise * key, grid)), lo, hi)
+    finite = np.isfinite(e)
+    if not finite.all():
+        e = np.where(finite, e, np.interp(rise * v, ascending, grid))
+    e = np.clip(e, lo, hi)
     a, b = np.full(v.shape, lo), np.full(v.shape, hi)
     for _ in range(60):
         val, der = f(e)
