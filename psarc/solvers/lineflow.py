@@ -293,16 +293,16 @@ def autonomous(G, d, integrands, end_zero=False, t_R=0.0, side=1.0):
             zero = brentq(lambda x: float(G(np.array([x]))[0]), lo, hi, xtol=1e-16, rtol=1e-15)
             if not 0.02 < zero < 0.98:
                 return None
-        slope = float(np.imag(G(np.array([zero + 1e-20j])))[0]) / 1e-20
-        if not slope < 0.0:
-            return None
-
-        # Taylor coefficients of G at the zero from a circle of radius RING (G is analytic):
-        # near the zero h = -(sum_k>=2 a_k d^(k-2)) / (a_1 (a_1 + sum_k>=2 a_k d^(k-1))) with
-        # no cancellation
+        # the slope by a complex step, and the Taylor coefficients of G at the zero from a
+        # circle of radius RING (G is analytic), in one evaluation: near the zero
+        # h = -(sum_k>=2 a_k d^(k-2)) / (a_1 (a_1 + sum_k>=2 a_k d^(k-1))) with no cancellation
         m = 32
         ring = RING * np.exp(2j * np.pi * np.arange(m) / m)
-        a = np.fft.fft(G(zero + ring)) / m / RING ** np.arange(m)
+        g = G(np.concatenate([[zero + 1e-20j], zero + ring]))
+        slope = float(np.imag(g[0])) / 1e-20
+        if not slope < 0.0:
+            return None
+        a = np.fft.fft(g[1:]) / m / RING ** np.arange(m)
         a = np.real(a[:m // 2])
 
         def h(x):   # 1/G - 1/(G'(x - z))

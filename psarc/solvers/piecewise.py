@@ -277,17 +277,18 @@ def _invert(fl, v, sgn, lo, hi):
         with np.errstate(divide="ignore"):
             fl.tables[(lo, hi)] = grid, key, 1.0 / dkey, rise, rise * key
     grid, key, de, rise, ascending = fl.tables[(lo, hi)]
-    i = np.clip(np.searchsorted(ascending, rise * v) - 1, 0, key.size - 2)
+    # (np.minimum/np.maximum: np.clip's, without its wrapper)
+    i = np.minimum(np.maximum(np.searchsorted(ascending, rise * v) - 1, 0), key.size - 2)
     w = key[i + 1] - key[i]
     with np.errstate(divide="ignore", invalid="ignore"):
-        x = np.clip((v - key[i]) / w, 0.0, 1.0)
+        x = np.minimum(np.maximum((v - key[i]) / w, 0.0), 1.0)
     r = 1.0 - x
     e = (grid[i] * (1.0 + 2.0 * x) + (w * de[i]) * x) * (r * r) + (
         grid[i + 1] * (3.0 - 2.0 * x) - (w * de[i + 1]) * r) * (x * x)
     finite = np.isfinite(e)
     if not finite.all():
         e = np.where(finite, e, np.interp(rise * v, ascending, grid))
-    e = np.clip(e, lo, hi)
+    e = np.minimum(np.maximum(e, lo), hi)
     a, b = np.full(v.shape, lo), np.full(v.shape, hi)
     for _ in range(60):
         val, der = f(e)
