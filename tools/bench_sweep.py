@@ -191,18 +191,29 @@ def today_cli_rate(n: int) -> tuple[float, str]:
         return n / (times[1] - times[0]), f"`psarc sweep` of commit {BASELINE_COMMIT[:7]}"
 
 
-def full_result_ms(case, repeats: int) -> tuple[float, float]:
+def full_result_ms(case, repeats: int, warm_s: float = 0.0,
+                   span_s: float = 0.0) -> tuple[float, float, int]:
     """Median and fastest time of psarc.solve(method="accurate") with the whole Result read: the
     wall, the field (the hoop stress, the utilisation), the tables, the slices and the meta
-    (the fastest shows how much of the median is the shared machine's load). [ms]"""
+    (the fastest shows how much of the median is the shared machine's load), after ``warm_s``
+    seconds of the same solves, over at least ``repeats`` solves and ``span_s`` seconds: this
+    machine's speed swings by a third within a fraction of a second and is slower for a second
+    or two after an idle spell, so 21 solves in a row (0.15 s of cone3d) sample one swing. [ms,
+    ms, -]"""
     base = BASE.get(case, {})
-    times = []
-    for _ in range(repeats):
+
+    def one():
         t0 = time.perf_counter()
         res = psarc.solve(case, method="accurate", **base)
         _ = res.wall, res.field, res.tables, res.slices, dict(res.meta)
-        times.append(time.perf_counter() - t0)
-    return 1e3 * statistics.median(times), 1e3 * min(times)
+        return time.perf_counter() - t0
+    start = time.perf_counter()
+    while time.perf_counter() - start < warm_s:
+        one()
+    times, start = [], time.perf_counter()
+    while len(times) < repeats or time.perf_counter() - start < span_s:
+        times.append(one())
+    return 1e3 * statistics.median(times), 1e3 * min(times), len(times)
 
 
 def full_result_parts(case, repeats: int) -> dict:
@@ -350,12 +361,16 @@ def section(res: dict, args) -> str:
         f"ratio {t['cone_rate'] / t['today_rate']:.1f}x (target 10x: "
         f"{ok(t['cone_rate'] / t['today_rate'] >= 10)}).")
     for case, target in (("cone3d", 10.0), ("insert3d", 50.0), ("rathole3d", 50.0)):
-        (ms, fastest), parts, kept = t["full_ms"][case], t["parts"][case], t["kept_ms"][case]
+        (ms, fastest, n_solves), parts = t["full_ms"][case], t["parts"][case]
+        kept = t["kept_ms"][case]
+        warm, span = FULL_TIMING[args.quick]
+        how = (f"median of {n_solves} solves over {span:g} s after {warm:g} s of them" if span
+               else f"median of {n_solves}")
         traced = (f", tracing the characteristics (psarc/solvers/tracing.py) "
                   f"{parts['trace']:.0f} ms" if parts["trace"] > 0 else "")
         add(f"- **`psarc.solve(\"{case}\", method=\"accurate\")` with the whole Result** (wall, "
-            f"field with the hoop stress and the utilisation, tables, meta; median of "
-            f"{args.full_repeats}): {ms:.1f} ms (fastest {fastest:.1f} ms; target {target:g} ms, "
+            f"field with the hoop stress and the utilisation, tables, meta; {how}): {ms:.1f} ms "
+            f"(fastest {fastest:.1f} ms; target {target:g} ms, "
             f"judged on the median: {ok(ms <= target)}). Of it "
             f"(separate repeats, {parts['total']:.1f} ms): building the scene (parameters, arcs, "
             f"grid) {parts['scene']:.1f} ms{traced}; {parts['faults']:,.0f} minor page faults per "
@@ -417,6 +432,8 @@ def write_section(path: Path, text: str) -> None:
 RSS_DEFAULT = 100_000
 #: The cases of the full-Result targets.
 FULL_CASES = ("cone3d", "insert3d", "rathole3d")
+#: Seconds of warm-up and the least time spanned by the targets' solves (quick: none).
+FULL_TIMING = {False: (1.0, 3.0), True: (0.0, 0.0)}
 
 
 def main(argv=None) -> int:
@@ -458,7 +475,8 @@ def main(argv=None) -> int:
                "cone_refused": int((table["refusal"] != "").sum()),
                "cone_err": float(table["error_estimate"].max()), "n_today": n_today,
                "today_rate": today, "today_how": today_how,
-               "full_ms": {c: full_result_ms(c, args.full_repeats) for c in FULL_CASES},
+               "full_ms": {c: full_result_ms(c, args.full_repeats, *FULL_TIMING[args.quick])
+                           for c in FULL_CASES},
                "parts": {c: full_result_parts(c, args.repeats) for c in FULL_CASES},
                "kept_ms": {c: kept_pages_ms(c, args.repeats) for c in FULL_CASES}}
     print("memory ...", file=sys.stderr, flush=True)
