@@ -131,11 +131,13 @@ def _insert_line(scene):
 
 def _contacts(scene, t) -> dict:
     """Contact points of the arcs ``t`` on the insert: ``l_m``, ``z_m``, ``x_m``, ``psi_rad``
-    of :func:`insert_surface` and the insert's half-angle ``a_i``. [m], [rad]"""
+    of :func:`insert_surface`, ``cos_psi`` and ``sin_psi``, and the insert's half-angle ``a_i``.
+    [m], [rad], [-]"""
     q_a, d, a_i = _insert_line(scene)
     zq, xq, theta_a = _inner_ends(scene.family, t)
+    psi = -theta_a - a_i
     return {"l_m": (zq - q_a[0]) * d[0] + (xq - q_a[1]) * d[1], "z_m": zq, "x_m": xq,
-            "psi_rad": -theta_a - a_i, "a_i": a_i}
+            "psi_rad": psi, "cos_psi": np.cos(psi), "sin_psi": np.sin(psi), "a_i": a_i}
 
 
 def insert_surface(scene, t, sigma_R_eff, contacts=None) -> dict:
@@ -157,8 +159,7 @@ def insert_surface(scene, t, sigma_R_eff, contacts=None) -> dict:
     sigma_R_eff : array_like
         Effective radial stress at the insert, per label. [Pa]
     contacts : dict, optional
-        The contact points of the labels ``t``, if already computed (:func:`_contacts`), with
-        ``cos(psi), sin(psi)`` as ``cos_sin`` if those are too.
+        The contact points of the labels ``t``, if already computed (:func:`_contacts`).
 
     Returns
     -------
@@ -169,9 +170,7 @@ def insert_surface(scene, t, sigma_R_eff, contacts=None) -> dict:
     c = _contacts(scene, t) if contacts is None else contacts
     a_i = c["a_i"]
     sr = np.asarray(sigma_R_eff, dtype=float)
-    trig = c.get("cos_sin")   # cos(psi) and sin(psi), if the contacts have them
-    sig_n, tau = (insert_stresses(sr, scene.k_ratio * sr, c["psi_rad"], scene.T) if trig is None
-                  else _stresses(sr, scene.k_ratio * sr, *trig, scene.T))
+    sig_n, tau = _stresses(sr, scene.k_ratio * sr, c["cos_psi"], c["sin_psi"], scene.T)
     return {"l_m": c["l_m"], "z_m": c["z_m"], "x_m": c["x_m"],
             "psi_rad": c["psi_rad"], "sigma_n_Pa": sig_n, "tau_Pa": tau,
             "p_v_Pa": sig_n * math.sin(a_i) + tau * math.cos(a_i),
@@ -270,11 +269,9 @@ def insert_forces_accurate(scene, inner_regions) -> dict:
     # the contact points of all the quadrature points in one evaluation (element-wise: the
     # same values as one set at a time), then each set's own
     every = _contacts(scene, np.concatenate([q[2] for q in quadrature]))
-    trig = np.cos(every["psi_rad"]), np.sin(every["psi_rad"])   # for both levels
     start = np.cumsum([0] + [q[2].size for q in quadrature])
     for q, lo, hi in zip(quadrature, start[:-1], start[1:], strict=True):
         q[2] = {k: v if k == "a_i" else v[lo:hi] for k, v in every.items()}
-        q[2]["cos_sin"] = (trig[0][lo:hi], trig[1][lo:hi])
         q[3] = q[3] * q[2]["z_m"]
     results = []
     for level in (1, 2):   # 1: the coarse interpolants, 2: the fine ones
